@@ -1,0 +1,90 @@
+"""Damaged-aircraft model (method.md section 2).
+
+Glide ratio and turn radius as functions of bank angle, from the clean
+baseline glide ratio ``g0`` and a drag-configuration table.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+#: Standard gravity expressed in kn^2/ft, as the paper uses it.
+G_KN2_PER_FT = 11.29
+
+CLEAN = "clean"
+DIRTY = "dirty"
+
+
+def _check_positive(name: str, value: float) -> float:
+    value = float(value)
+    if not math.isfinite(value) or value <= 0.0:
+        raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
+    return value
+
+
+def check_bank_deg(bank_deg: float, *, allow_zero: bool = False) -> float:
+    """Validate a bank angle in degrees: (0, 90), or [0, 90) with ``allow_zero``."""
+    bank_deg = float(bank_deg)
+    low_ok = bank_deg >= 0.0 if allow_zero else bank_deg > 0.0
+    if not (math.isfinite(bank_deg) and low_ok and bank_deg < 90.0):
+        allowed = "[0, 90)" if allow_zero else "(0, 90)"
+        raise ValueError(f"bank must be in {allowed} deg, got {bank_deg!r}")
+    return bank_deg
+
+
+def turn_radius_ft(bank_deg: float, airspeed_kt: float) -> float:
+    """Turn radius ``v^2 / (G tan(phi))`` in ft; ``inf`` for wings level."""
+    bank_deg = check_bank_deg(bank_deg, allow_zero=True)
+    airspeed_kt = _check_positive("airspeed_kt", airspeed_kt)
+    if bank_deg == 0.0:
+        return math.inf
+    return airspeed_kt**2 / (G_KN2_PER_FT * math.tan(math.radians(bank_deg)))
+
+
+@dataclass(frozen=True)
+class GlideModel:
+    """Glide performance of the (possibly damaged) aircraft.
+
+    ``g0`` is the clean, wings-level, best-glide ratio; ``deltas`` maps a drag
+    configuration name to its multiplier (``g0(c) = delta_c * g0``).
+    """
+
+    g0: float
+    deltas: dict[str, float] = field(default_factory=lambda: {CLEAN: 1.0})
+
+    def __post_init__(self) -> None:
+        _check_positive("g0", self.g0)
+        if self.deltas.get(CLEAN) != 1.0:
+            raise ValueError("the drag table must have clean = 1.0")
+        for name, delta in self.deltas.items():
+            _check_positive(f"delta[{name}]", delta)
+
+    @classmethod
+    def with_dirty_ratio(cls, g0: float, dirty_g: float) -> "GlideModel":
+        """Model whose dirty (gear + flaps) straight glide ratio is ``dirty_g``."""
+        g0 = _check_positive("g0", g0)
+        dirty_g = _check_positive("dirty_g", dirty_g)
+        if dirty_g > g0:
+            raise ValueError(f"dirty_g ({dirty_g}) must not exceed g0 ({g0})")
+        return cls(g0=g0, deltas={CLEAN: 1.0, DIRTY: dirty_g / g0})
+
+    def delta(self, config: str = CLEAN) -> float:
+        try:
+            return self.deltas[config]
+        except KeyError:
+            raise ValueError(
+                f"unknown drag configuration {config!r}; known: {sorted(self.deltas)}"
+            ) from None
+
+    def glide_ratio(self, bank_deg: float = 0.0, config: str = CLEAN) -> float:
+        """``g(phi, c) = g0 * delta_c * cos(phi)``."""
+        bank_deg = check_bank_deg(bank_deg, allow_zero=True)
+        return self.g0 * self.delta(config) * math.cos(math.radians(bank_deg))
+
+    @property
+    def dirty_g(self) -> float:
+        return self.glide_ratio(0.0, DIRTY if DIRTY in self.deltas else CLEAN)
+
+    def with_g0(self, g0: float) -> "GlideModel":
+        """Same drag table scaled to a new baseline (what refinement hands over)."""
+        return GlideModel(g0=g0, deltas=dict(self.deltas))
