@@ -1,0 +1,200 @@
+"""3D glide trajectories (method.md section 3): Dubins part, spirals, extended runway.
+
+Altitude is assigned along a 2D Dubins path: turns lose height at ``1/g(phi)``
+per ft, straights at ``1/g0``. Excess height is lost with whole 360-degree turns
+at the end of the Dubins part (either direction), and what remains with an
+extended final of length ``e`` flown at the dirty ratio. ``e`` is solved so the
+path arrives at the threshold at runway elevation (``search="exact"``: bracket and
+Brent's method to 0.001 ft); ``search="linear"`` is the paper's reference, ``e``
+in 50 ft steps until the arrival is within 50 ft.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+
+from aircraft.model import CLEAN, DIRTY, GlideModel, check_bank_deg, turn_radius_ft
+from planner import dubins
+from planner.path import FINAL, SPIRAL, STRAIGHT, TURN, Pose, Trajectory
+
+#: Largest spacing between trajectory points (ft).
+MAX_STEP_FT = 100.0
+#: Linear reference search: step of ``e`` and accepted arrival error (ft).
+LINEAR_STEP_FT = 50.0
+LINEAR_TOLERANCE_FT = 50.0
+#: Exact search: arrival error we insist on (ft).
+EXACT_TOLERANCE_FT = 1.0
+#: Never extend the final beyond this (ft): 100 nm.
+MAX_EXTENSION_FT = 100.0 * 6076.12
+
+SEARCHES = ("exact", "linear")
+SPIRAL_DIRECTIONS = ("auto", "left", "right")
+
+
+@dataclass(frozen=True, eq=False)
+class PlannedPath:
+    """One trajectory to one landing site at one bank angle, with its summary."""
+
+    reachable: bool
+    arrival_error_ft: float  # arrival height above the threshold (0 when exact)
+    deficit_ft: float  # height missing at e = 0 with no spiral (0 when reachable)
+    length_ft: float
+    turns: int  # Dubins turning segments + whole spiral turns
+    spiral_turns: int
+    spiral_direction: str  # "L", "R" or "" when there is no spiral
+    extension_ft: float
+    bank_deg: float
+    radius_ft: float
+    dubins: dubins.DubinsPath
+    trajectory: Trajectory
+    evaluations: int  # Dubins solves spent on the search
+
+
+def _height_loss_ft(path: dubins.DubinsPath, g_turn: float, g_straight: float) -> float:
+    return path.turn_length_ft / g_turn + path.straight_length_ft / g_straight
+
+
+def plan_path(
+    start: Pose,
+    threshold: Pose,
+    model: GlideModel,
+    bank_deg: float,
+    airspeed_kt: float,
+    *,
+    search: str = "exact",
+    spiral: str = "auto",
+) -> PlannedPath:
+    """Plan from ``start`` to a landing ``threshold`` (its z is the runway elevation).
+
+    ``airspeed_kt`` is the true airspeed flown in the turns (it sets the radius).
+    """
+    bank_deg = check_bank_deg(bank_deg)
+    if search not in SEARCHES:
+        raise ValueError(f"search must be one of {SEARCHES}, got {search!r}")
+    if spiral not in SPIRAL_DIRECTIONS:
+        raise ValueError(f"spiral must be one of {SPIRAL_DIRECTIONS}, got {spiral!r}")
+    radius = turn_radius_ft(bank_deg, airspeed_kt)
+    g_turn = model.glide_ratio(bank_deg)
+    g0 = model.glide_ratio(0.0)
+    g_dirty = model.glide_ratio(0.0, DIRTY if DIRTY in model.deltas else CLEAN)
+    spiral_cost_ft = 2.0 * math.pi * radius / g_turn
+    ux, uy = math.sin(math.radians(threshold.heading_deg)), math.cos(math.radians(threshold.heading_deg))
+    start_xyh = (start.x_ft, start.y_ft, start.heading_deg)
+    height_ft = start.z_ft - threshold.z_ft
+    evaluations = 0
+
+    def solve(e_ft: float) -> tuple[float, dubins.DubinsPath]:
+        """Height left at the threshold with no spiral, and the Dubins part, for ``e``."""
+        nonlocal evaluations
+        evaluations += 1
+        goal = (threshold.x_ft - e_ft * ux, threshold.y_ft - e_ft * uy, threshold.heading_deg)
+        path = dubins.shortest(start_xyh, goal, radius)
+        return height_ft - _height_loss_ft(path, g_turn, g0) - e_ft / g_dirty, path
+
+    excess0, path0 = solve(0.0)
+    if excess0 < 0.0:
+        return _build(start, threshold, path0, 0, "", 0.0, g_turn, g0, g_dirty, bank_deg,
+                      reachable=False, arrival_error_ft=excess0, deficit_ft=-excess0,
+                      evaluations=evaluations)
+    n_spiral = int(excess0 // spiral_cost_ft)
+    spiral_ft = n_spiral * spiral_cost_ft
+
+    if search == "linear":
+        e_ft, (left, path) = 0.0, (excess0, path0)
+        while left - spiral_ft > LINEAR_TOLERANCE_FT and e_ft < MAX_EXTENSION_FT:
+            e_ft += LINEAR_STEP_FT
+            left, path = solve(e_ft)
+        error = left - spiral_ft
+    else:
+        e_ft, path, error = _solve_extension(solve, excess0 - spiral_ft, path0, spiral_ft,
+                                             spiral_cost_ft * g_dirty)
+    direction = _spiral_direction(path, spiral) if n_spiral else ""
+    return _build(start, threshold, path, n_spiral, direction, e_ft, g_turn, g0, g_dirty, bank_deg,
+                  reachable=error > -EXACT_TOLERANCE_FT, arrival_error_ft=error, deficit_ft=0.0,
+                  evaluations=evaluations)
+
+
+def _solve_extension(solve, left0_ft, path0, spiral_ft, first_guess_ft):
+    """Smallest-effort root of ``height left(e) = 0``: bracket, then Brent's method.
+
+    The shortest Dubins length can jump where the best word changes; if Brent
+    lands on such a jump the bracket is scanned for a root where it is continuous.
+    """
+    if left0_ft <= 1e-6:
+        return 0.0, path0, left0_ft
+
+    def residual(e_ft: float) -> float:
+        return solve(e_ft)[0] - spiral_ft
+
+    hi = max(first_guess_ft, 1.0)
+    while residual(hi) > 0.0:
+        if hi >= MAX_EXTENSION_FT:
+            left, path = solve(hi)
+            return hi, path, left - spiral_ft
+        hi = min(2.0 * hi, MAX_EXTENSION_FT)
+    e_ft = brentq(residual, 0.0, hi, xtol=1e-4, rtol=1e-12)
+    left, path = solve(e_ft)
+    if abs(left - spiral_ft) <= EXACT_TOLERANCE_FT / 2:
+        return e_ft, path, left - spiral_ft
+    grid = np.linspace(0.0, hi, 129)
+    values = [residual(e) for e in grid]
+    best = (abs(left - spiral_ft), e_ft, path, left - spiral_ft)
+    for a, b, fa, fb in zip(grid[:-1], grid[1:], values[:-1], values[1:]):
+        if fa > 0.0 >= fb:
+            e = brentq(residual, a, b, xtol=1e-4, rtol=1e-12)
+            lf, p = solve(e)
+            if abs(lf - spiral_ft) < best[0]:
+                best = (abs(lf - spiral_ft), e, p, lf - spiral_ft)
+            if best[0] <= EXACT_TOLERANCE_FT / 2:
+                break
+    return best[1], best[2], best[3]
+
+
+def _spiral_direction(path: dubins.DubinsPath, spiral: str) -> str:
+    if spiral != "auto":
+        return "L" if spiral == "left" else "R"
+    turns = [c for c, _ in path.segments() if c != "S"]
+    return turns[-1] if turns else "L"
+
+
+def _build(start, threshold, path, n_spiral, direction, e_ft, g_turn, g0, g_dirty, bank_deg,
+           *, reachable, arrival_error_ft, deficit_ft, evaluations) -> PlannedPath:
+    r = path.radius_ft
+    legs: list[tuple[str, float, int, float]] = []  # letter, length, kind, height loss per ft
+    for letter, length in path.segments():
+        legs.append((letter, length, STRAIGHT if letter == "S" else TURN,
+                     1.0 / (g0 if letter == "S" else g_turn)))
+    if n_spiral:
+        legs.append((direction, n_spiral * 2.0 * math.pi * r, SPIRAL, 1.0 / g_turn))
+    if e_ft > 0.0:
+        legs.append(("S", e_ft, FINAL, 1.0 / g_dirty))
+
+    x, y = start.x_ft, start.y_ft
+    th = dubins.heading_to_math_rad(start.heading_deg)
+    z = start.z_ft
+    xs, ys, zs, banks, kinds = [np.array([x])], [np.array([y])], [np.array([z])], [], []
+    for letter, length, kind, sink_per_ft in legs:
+        n = max(1, math.ceil(length / MAX_STEP_FT - 1e-9))
+        px, py, pth = dubins.sample_segment(x, y, th, letter, length, r, n)
+        s = np.linspace(0.0, length, n + 1)
+        xs.append(px[1:]); ys.append(py[1:]); zs.append(z - s[1:] * sink_per_ft)
+        signed = 0.0 if letter == "S" else (bank_deg if letter == "R" else -bank_deg)
+        banks.append(np.full(n, signed)); kinds.append(np.full(n, kind))
+        x, y, th, z = float(px[-1]), float(py[-1]), float(pth[-1]), float(z - length * sink_per_ft)
+    if banks:
+        banks.insert(0, banks[0][:1]); kinds.insert(0, kinds[0][:1])
+    else:  # start already on the threshold pose
+        banks, kinds = [np.zeros(1)], [np.full(1, FINAL)]
+    points = np.column_stack([np.concatenate(xs), np.concatenate(ys), np.concatenate(zs),
+                              np.concatenate(banks)])
+    traj = Trajectory(points=points, kinds=np.concatenate(kinds).astype(np.int8))
+    total = sum(leg[1] for leg in legs)
+    return PlannedPath(
+        reachable=reachable, arrival_error_ft=float(arrival_error_ft), deficit_ft=float(deficit_ft),
+        length_ft=float(total), turns=path.turns + n_spiral, spiral_turns=n_spiral,
+        spiral_direction=direction, extension_ft=float(e_ft), bank_deg=bank_deg, radius_ft=r,
+        dubins=path, trajectory=traj, evaluations=evaluations,
+    )
