@@ -1,0 +1,66 @@
+"""Safety metrics, normalisation, utility and rank (method.md section 4)."""
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from planner.path import Trajectory
+
+#: Floor on the height above the runway used in ratios (ft), so they stay finite.
+HEIGHT_FLOOR_FT = 1.0
+
+#: Metric name -> True when higher is better (max-normalised).
+METRICS: dict[str, bool] = {
+    "avg_altitude_ft": True,
+    "avg_distance_ft": False,
+    "avg_bank_over_height": False,
+    "turns": False,
+    "length_ft": False,
+    "extension_ft": True,
+}
+
+
+def safety_metrics(traj: Trajectory, threshold_xyz_ft: Sequence[float], turns: int,
+                   extension_ft: float) -> dict[str, float]:
+    """The six raw metrics of one trajectory; heights are above the threshold."""
+    pts = traj.points
+    tx, ty, tz = threshold_xyz_ft
+    height = np.maximum(pts[:, 2] - tz, HEIGHT_FLOOR_FT)
+    dist = np.sqrt((pts[:, 0] - tx) ** 2 + (pts[:, 1] - ty) ** 2 + (pts[:, 2] - tz) ** 2)
+    return {
+        "avg_altitude_ft": float(np.mean(pts[:, 2] - tz)),
+        "avg_distance_ft": float(np.mean(dist)),
+        "avg_bank_over_height": float(np.mean(np.abs(pts[:, 3]) / height)),
+        "turns": float(turns),
+        "length_ft": float(np.sum(np.linalg.norm(np.diff(pts[:, :3], axis=0), axis=1))),
+        "extension_ft": float(extension_ft),
+    }
+
+
+def normalise(values: Sequence[float], higher_is_better: bool) -> list[float]:
+    """Max- or min-normalise to [0, 1]; all equal values get 1.0."""
+    arr = np.asarray(values, dtype=float)
+    if arr.size == 0:
+        return []
+    lo, hi = float(arr.min()), float(arr.max())
+    if hi - lo <= 1e-12 * max(1.0, abs(hi)):
+        return [1.0] * arr.size
+    out = (arr - lo) / (hi - lo) if higher_is_better else (arr - hi) / (lo - hi)
+    return [float(v) for v in out]
+
+
+def rank(metric_rows: Sequence[dict[str, float]]) -> tuple[list[dict[str, float]], list[float], list[int]]:
+    """Normalised metrics, utilities and ranks (1 = best) of a candidate set.
+
+    Ties in utility keep the input order.
+    """
+    normalised_cols = {name: normalise([row[name] for row in metric_rows], better)
+                       for name, better in METRICS.items()}
+    normalised = [{name: normalised_cols[name][i] for name in METRICS} for i in range(len(metric_rows))]
+    utilities = [float(np.mean(list(row.values()))) for row in normalised]
+    order = sorted(range(len(utilities)), key=lambda i: (-utilities[i], i))
+    ranks = [0] * len(utilities)
+    for position, i in enumerate(order, start=1):
+        ranks[i] = position
+    return normalised, utilities, ranks
