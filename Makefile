@@ -1,0 +1,31 @@
+# Two commands do everything on a fresh machine: `make run` and `make test`.
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed
+OUT    ?= out
+
+.PHONY: install test run bench clean
+
+install: $(STAMP)
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e '.[test]'
+	touch $(STAMP)
+
+# The whole suite, JSBSim flights included.
+test: $(STAMP)
+	$(BIN)/python -m pytest -q
+
+# The main job: the US Airways 1549 scenario, headless; writes out/hudson_1549.{rrd,json}.
+run: $(STAMP)
+	$(BIN)/python scenarios/hudson_1549.py --out-dir $(OUT) --force
+
+# Benchmark figures (medians, ratios measured side by side in one run).
+bench: $(STAMP)
+	$(BIN)/python -m planner.bench
+
+clean:
+	rm -rf $(VENV) *.egg-info .pytest_cache .hypothesis $(OUT)
