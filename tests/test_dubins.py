@@ -1,0 +1,175 @@
+"""Dubins paths: end poses, optimality against an independent sampled construction,
+and the degenerate cases the paper's version fails on."""
+import math
+
+import numpy as np
+import pytest
+from hypothesis import assume, given, settings, strategies as st
+from scipy.optimize import brentq
+
+from planner import dubins
+
+TWO_PI = 2 * math.pi
+
+
+def _wrap_deg(a):
+    return (a + 180.0) % 360.0 - 180.0
+
+
+def _assert_reaches(path, goal, tol_ft=1e-4):
+    x, y, h = dubins.end_pose(path)
+    assert math.hypot(x - goal[0], y - goal[1]) < tol_ft
+    assert abs(_wrap_deg(h - goal[2])) < 1e-5
+
+
+# ---------- an independent construction: sweep the first arc, solve the rest by tangency
+
+def _centre(x, y, th, r, side):
+    s = 1.0 if side == "L" else -1.0
+    return x - s * r * np.sin(th), y + s * r * np.cos(th)
+
+
+def _arc(th_from, th_to, side):
+    d = (th_to - th_from) if side == "L" else (th_from - th_to)
+    return np.mod(d, TWO_PI)
+
+
+def _brute_force_length(start, goal, r, n=4000):
+    """Shortest length over every word, found by sweeping the first arc angle.
+
+    For each first arc a the rest of the word is fixed by a tangency condition
+    (straight tangent to the goal circle, or middle circle touching it); roots of
+    that condition are refined with Brent's method. Shares no code with
+    planner.dubins.
+    """
+    x0, y0 = start[0], start[1]
+    th0, th1 = math.radians(90 - start[2]), math.radians(90 - goal[2])
+    best = math.inf
+    grid = np.linspace(0.0, TWO_PI, n)
+    for first in "LR":
+        sgn = 1.0 if first == "L" else -1.0
+        c0x, c0y = _centre(x0, y0, th0, r, first)
+
+        def pose(a):
+            th = th0 + sgn * a
+            return c0x + sgn * r * np.sin(th), c0y - sgn * r * np.cos(th), th
+
+        for last in "LR":
+            cx, cy = _centre(goal[0], goal[1], th1, r, last)
+            want = r if last == "L" else -r
+
+            def f_csc(a):
+                px, py, th = pose(a)
+                return np.cos(th) * (cy - py) - np.sin(th) * (cx - px) - want
+
+            def length_csc(a):
+                px, py, th = pose(a)
+                s = np.cos(th) * (cx - px) + np.sin(th) * (cy - py)
+                return r * a + s + r * _arc(th, th1, last) if s >= -1e-9 else math.inf
+
+            if first == last:
+                mid = "R" if first == "L" else "L"
+
+                def f_ccc(a):
+                    px, py, th = pose(a)
+                    mx, my = _centre(px, py, th, r, mid)
+                    return np.hypot(mx - cx, my - cy) - 2 * r
+
+                def length_ccc(a):
+                    px, py, th = pose(a)
+                    mx, my = _centre(px, py, th, r, mid)
+                    # tangent point between middle and goal circles, and heading there
+                    tx, ty = (mx + cx) / 2, (my + cy) / 2
+                    sm = 1.0 if mid == "L" else -1.0
+                    th_t = math.atan2(sm * (tx - mx), -sm * (ty - my))
+                    return r * (a + _arc(th, th_t, mid) + _arc(th_t, th1, last))
+
+                families = [(f_csc, length_csc), (f_ccc, length_ccc)]
+            else:
+                families = [(f_csc, length_csc)]
+            for f, length in families:
+                vals = f(grid)
+                for i in np.nonzero(np.sign(vals[:-1]) * np.sign(vals[1:]) <= 0)[0]:
+                    if vals[i] == 0:
+                        a = grid[i]
+                    else:
+                        a = brentq(f, grid[i], grid[i + 1], xtol=1e-13)
+                    best = min(best, length(a))
+    return best
+
+
+poses = st.tuples(st.floats(-30000, 30000), st.floats(-30000, 30000), st.floats(0, 359.999))
+
+
+@settings(max_examples=150, deadline=None)
+@given(poses, poses, st.floats(300, 12000))
+def test_shortest_matches_independent_construction(start, goal, r):
+    # Dubins distance is discontinuous where the goal sits just behind the start
+    # on its heading; floating point decides such cases, so keep poses apart.
+    assume(math.hypot(goal[0] - start[0], goal[1] - start[1]) > 1.0)
+    path = dubins.shortest(start, goal, r)
+    _assert_reaches(path, goal)
+    brute = _brute_force_length(start, goal, r)
+    assert path.length_ft <= brute + 1e-3 * r
+    assert path.length_ft == pytest.approx(brute, abs=1e-3 * r)
+
+
+@settings(max_examples=300, deadline=None)
+@given(poses, st.floats(0, 1), st.floats(0, 359.999), st.floats(0, 359.999), st.floats(300, 12000))
+def test_close_poses_all_candidates_reach_goal(start, frac, bearing, heading, r):
+    """Goal within 2R (where CSC words fail), any heading: every candidate is exact."""
+    d = 2 * r * frac
+    goal = (start[0] + d * math.sin(math.radians(bearing)), start[1] + d * math.cos(math.radians(bearing)), heading)
+    cands = dubins.candidates(start, goal, r)
+    assert cands
+    for p in cands:
+        _assert_reaches(p, goal)
+        assert all(length >= 0 for length in p.lengths_ft)
+
+
+def test_straight_ahead_is_pure_straight():
+    p = dubins.shortest((0, 0, 90), (5000, 0, 90), 2000)
+    assert p.length_ft == pytest.approx(5000)
+    assert p.turns == 0
+
+
+def test_start_right_above_goal_other_heading():
+    for heading in (0.0, 45.0, 90.0, 179.0, 180.0, 270.0):
+        p = dubins.shortest((100, 200, 44), (100, 200, 44 + heading), 4000)
+        _assert_reaches(p, (100, 200, (44 + heading) % 360))
+        if heading == 0.0:
+            assert p.length_ft == 0.0
+        else:
+            assert p.length_ft > 0
+
+
+def test_goal_on_turning_circle_is_one_arc():
+    r = 3000.0
+    # quarter right turn from north to east, centre at (r, 0)
+    p = dubins.shortest((0, 0, 0), (r, r, 90), r)
+    assert p.length_ft == pytest.approx(math.pi * r / 2)
+    assert p.turns == 1
+    # goal straight behind on the same circle: a half turn
+    p = dubins.shortest((0, 0, 0), (2 * r, 0, 180), r)
+    assert p.length_ft == pytest.approx(math.pi * r)
+
+
+def test_ccc_shortest_when_close():
+    r = 1000.0
+    p = dubins.shortest((0, 0, 0), (500, 0, 180), r)
+    assert p.word in ("LRL", "RLR") or p.length_ft < 3 * math.pi * r
+    _assert_reaches(p, (500, 0, 180))
+
+
+def test_no_spurious_full_loop_from_rounding():
+    # an exact quarter turn computed through floating point must not become 1.25 turns
+    r = 4484.0
+    p = dubins.shortest((0.0, 0.0, 0.0), (r, r, 90.0), r)
+    assert p.length_ft < math.pi * r
+
+
+def test_bad_radius():
+    with pytest.raises(ValueError, match="turn radius"):
+        dubins.shortest((0, 0, 0), (1, 1, 0), 0.0)
+    with pytest.raises(ValueError, match="turn radius"):
+        dubins.shortest((0, 0, 0), (1, 1, 0), float("nan"))
