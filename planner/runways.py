@@ -1,0 +1,240 @@
+"""Landing sites: every open runway end in the world (OurAirports) and custom sites.
+
+World data is package data (``planner/data/runways.csv.gz``, built by
+``planner/data/build_runways.py``): one row per runway end, at its landing
+threshold (displaced threshold applied), heading true in the landing direction.
+Custom sites come from a CSV of ``name,lat_deg,lon_deg,elevation_ft,heading_deg,
+length_ft,width_ft`` (heading true).
+"""
+from __future__ import annotations
+
+import csv
+import gzip
+import io
+import math
+import os
+import re
+from dataclasses import dataclass
+from functools import cache
+from importlib import resources
+
+import numpy as np
+
+from planner.geo import M_PER_NM, WGS84
+
+SITE_COLUMNS = ("name", "lat_deg", "lon_deg", "elevation_ft", "heading_deg", "length_ft", "width_ft")
+_DATA = "data/runways.csv.gz"
+_EARTH_MEAN_RADIUS_M = 6_371_008.8
+
+
+def _finite(value: float) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+@dataclass(frozen=True)
+class LandingSite:
+    """A place to land: a runway end's landing threshold or a custom site.
+
+    ``heading_deg`` is TRUE, in the landing direction; ``length_ft`` is the whole
+    runway, of which the first ``displaced_ft`` lie before the landing threshold.
+    """
+
+    airport: str  # ICAO/ident (e.g. "KLGA") or a custom site's name
+    runway: str  # designator e.g. "04", "13L"; "" for a custom site
+    lat_deg: float  # landing threshold
+    lon_deg: float
+    elevation_ft: float
+    heading_deg: float  # true, direction of landing
+    length_ft: float
+    width_ft: float
+    displaced_ft: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not (isinstance(self.airport, str) and self.airport.strip()):
+            raise ValueError(f"airport must be a non-empty name, got {self.airport!r}")
+        if not isinstance(self.runway, str):
+            raise ValueError(f"runway must be a designator string ('' for a custom site), got {self.runway!r}")
+        if not (_finite(self.lat_deg) and -90.0 <= self.lat_deg <= 90.0):
+            raise ValueError(f"lat_deg must be a finite number in [-90, 90], got {self.lat_deg!r}")
+        if not (_finite(self.lon_deg) and -180.0 <= self.lon_deg <= 180.0):
+            raise ValueError(f"lon_deg must be a finite number in [-180, 180], got {self.lon_deg!r}")
+        if not _finite(self.elevation_ft):
+            raise ValueError(f"elevation_ft must be a finite number (ft MSL), got {self.elevation_ft!r}")
+        if not (_finite(self.heading_deg) and 0.0 <= self.heading_deg < 360.0):
+            raise ValueError(f"heading_deg must be a true heading in [0, 360), got {self.heading_deg!r}")
+        if not (_finite(self.length_ft) and self.length_ft > 0.0):
+            raise ValueError(f"length_ft must be a finite number > 0, got {self.length_ft!r}")
+        if not (_finite(self.width_ft) and self.width_ft > 0.0):
+            raise ValueError(f"width_ft must be a finite number > 0, got {self.width_ft!r}")
+        if not (_finite(self.displaced_ft) and 0.0 <= self.displaced_ft < self.length_ft):
+            raise ValueError(f"displaced_ft must be in [0, length_ft), got {self.displaced_ft!r}")
+
+    @property
+    def label(self) -> str:
+        """"KLGA 04"; a custom site's name alone."""
+        return f"{self.airport} {self.runway}" if self.runway else self.airport
+
+    @property
+    def landing_length_ft(self) -> float:
+        """Runway available from the landing threshold on."""
+        return self.length_ft - self.displaced_ft
+
+
+@cache
+def all_runways() -> tuple[LandingSite, ...]:
+    """Every runway end in the package data, sorted by airport then designator."""
+    raw = resources.files("planner").joinpath(_DATA).read_bytes()
+    with io.TextIOWrapper(gzip.GzipFile(fileobj=io.BytesIO(raw)), encoding="utf-8", newline="") as text:
+        reader = csv.reader(text)
+        header = next(reader)
+        if tuple(header) != ("airport", "runway", "lat_deg", "lon_deg", "elevation_ft", "heading_deg",
+                             "length_ft", "width_ft", "displaced_ft"):
+            raise ValueError(f"{_DATA}: unexpected columns {header}; rebuild it with build_runways.py")
+        return tuple(
+            LandingSite(a, r, float(la), float(lo), float(el), float(hd), float(ln), float(wd), float(dp))
+            for a, r, la, lo, el, hd, ln, wd, dp in reader
+        )
+
+
+@cache
+def _by_airport() -> dict[str, tuple[LandingSite, ...]]:
+    index: dict[str, list[LandingSite]] = {}
+    for site in all_runways():
+        index.setdefault(site.airport, []).append(site)
+    return {k: tuple(v) for k, v in index.items()}
+
+
+@cache
+def _coords() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Threshold (lat_deg, lon_deg, lat_rad, lon_rad) arrays of ``all_runways()``."""
+    sites = all_runways()
+    lat = np.fromiter((s.lat_deg for s in sites), float, len(sites))
+    lon = np.fromiter((s.lon_deg for s in sites), float, len(sites))
+    return lat, lon, np.radians(lat), np.radians(lon)
+
+
+def _canonical_ident(ident: str) -> str:
+    """"04" and "4" -> "4", "01l" -> "1L"; letters-only designators ("NW") unchanged."""
+    text = ident.strip().upper()
+    m = re.fullmatch(r"0*(\d+)(\D*)", text)
+    return f"{int(m.group(1))}{m.group(2)}" if m else text
+
+
+def airport_runways(icao: str) -> list[LandingSite]:
+    """Every runway end of an airport (ident case-insensitive)."""
+    if not isinstance(icao, str):
+        raise ValueError(f"icao must be an airport ident string, got {icao!r}")
+    key = icao.strip().upper()
+    if key not in _by_airport():
+        raise ValueError(f"unknown airport '{key}'")
+    return list(_by_airport()[key])
+
+
+def find_runway(icao: str, ident: str) -> LandingSite:
+    """One runway end: ``find_runway("klga", "4")`` is KLGA 04."""
+    ends = airport_runways(icao)
+    if not isinstance(ident, str):
+        raise ValueError(f"ident must be a runway designator string, got {ident!r}")
+    wanted = _canonical_ident(ident)
+    for site in ends:
+        if _canonical_ident(site.runway) == wanted:
+            return site
+    names = ", ".join(s.runway for s in ends)
+    raise ValueError(f"{ends[0].airport} has no runway '{ident.strip()}'; its runways: {names}")
+
+
+def runways_within(lat_deg: float, lon_deg: float, radius_nm: float) -> list[LandingSite]:
+    """Runway ends whose landing threshold lies within ``radius_nm`` (geodesic), nearest first."""
+    if not (_finite(lat_deg) and -90.0 <= lat_deg <= 90.0):
+        raise ValueError(f"lat_deg must be a finite number in [-90, 90], got {lat_deg!r}")
+    if not (_finite(lon_deg) and -180.0 <= lon_deg <= 180.0):
+        raise ValueError(f"lon_deg must be a finite number in [-180, 180], got {lon_deg!r}")
+    if not (_finite(radius_nm) and radius_nm >= 0.0):
+        raise ValueError(f"radius_nm must be a finite number >= 0, got {radius_nm!r}")
+    sites = all_runways()
+    lat_deg_all, lon_deg_all, lat, lon = _coords()
+    lat0, lon0 = math.radians(lat_deg), math.radians(lon_deg)
+    # Prefilter on the sphere (haversine); it is within 0.6 % of the ellipsoidal geodesic.
+    h = np.sin((lat - lat0) / 2) ** 2 + math.cos(lat0) * np.cos(lat) * np.sin((lon - lon0) / 2) ** 2
+    sphere_m = 2 * _EARTH_MEAN_RADIUS_M * np.arcsin(np.sqrt(np.minimum(h, 1.0)))
+    radius_m = radius_nm * M_PER_NM
+    near = np.flatnonzero(sphere_m <= radius_m * 1.01 + 100.0)
+    if near.size == 0:
+        return []
+    n = near.size
+    *_, dist_m = WGS84.inv(np.full(n, lon_deg), np.full(n, lat_deg), lon_deg_all[near], lat_deg_all[near])
+    dist_m = np.asarray(dist_m)
+    inside = dist_m <= radius_m
+    order = np.argsort(dist_m[inside], kind="stable")  # ties keep airport/runway order
+    return [sites[i] for i in near[inside][order]]
+
+
+def _site_number(path: str, line: int, field: str, text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise ValueError(f"{path} line {line}: {field} must be a number, got {text!r}") from None
+    if not math.isfinite(value):
+        raise ValueError(f"{path} line {line}: {field} must be a finite number, got {text!r}")
+    return value
+
+
+def load_sites(path: str | os.PathLike) -> list[LandingSite]:
+    """Custom landing sites from a CSV with header ``name,lat_deg,lon_deg,elevation_ft,
+    heading_deg,length_ft,width_ft`` (any column order, heading true, ft MSL).
+
+    A header-only file gives []. Every error is a ValueError naming the file, the
+    line and the field.
+    """
+    name = os.fspath(path)
+    try:
+        with open(name, encoding="utf-8-sig", newline="") as f:
+            text = f.read()
+    except FileNotFoundError:
+        raise ValueError(f"{name}: sites file not found") from None
+    except UnicodeDecodeError:
+        raise ValueError(f"{name}: sites file must be UTF-8 text") from None
+    except OSError as exc:
+        raise ValueError(f"{name}: cannot read sites file ({exc.strerror})") from None
+    reader = csv.reader(io.StringIO(text, newline=""))
+    header = next(reader, None)
+    if header is None:
+        raise ValueError(f"{name} line 1: empty file; expected header {','.join(SITE_COLUMNS)}")
+    header = [h.strip() for h in header]
+    missing = [c for c in SITE_COLUMNS if c not in header]
+    extra = [h for h in header if h not in SITE_COLUMNS]
+    repeated = sorted({h for h in header if header.count(h) > 1})
+    if missing or extra or repeated:
+        problems = "; ".join(p for p in (
+            f"missing column(s) {', '.join(missing)}" if missing else "",
+            f"unknown column(s) {', '.join(repr(e) for e in extra)}" if extra else "",
+            f"repeated column(s) {', '.join(repeated)}" if repeated else "",
+        ) if p)
+        raise ValueError(f"{name} line 1: {problems}; allowed columns: {','.join(SITE_COLUMNS)}")
+    sites: list[LandingSite] = []
+    seen: dict[str, int] = {}
+    while True:
+        try:
+            row = next(reader, None)
+        except csv.Error as exc:
+            raise ValueError(f"{name} line {reader.line_num}: malformed CSV ({exc})") from None
+        if row is None:
+            break
+        line = reader.line_num
+        if not any(cell.strip() for cell in row):
+            continue  # blank line
+        if len(row) != len(header):
+            raise ValueError(f"{name} line {line}: {len(row)} fields, the header has {len(header)}")
+        cells = {h: cell.strip() for h, cell in zip(header, row)}
+        site_name = cells["name"]
+        if not site_name:
+            raise ValueError(f"{name} line {line}: name must be non-empty")
+        if site_name in seen:
+            raise ValueError(f"{name} line {line}: name '{site_name}' repeats line {seen[site_name]}; names must be unique")
+        seen[site_name] = line
+        values = {c: _site_number(name, line, c, cells[c]) for c in SITE_COLUMNS[1:]}
+        try:
+            sites.append(LandingSite(airport=site_name, runway="", **values))
+        except ValueError as exc:
+            raise ValueError(f"{name} line {line}: {exc}") from None
+    return sites
