@@ -100,17 +100,27 @@ def plan_path(
                       reachable=False, arrival_error_ft=excess0, deficit_ft=-excess0,
                       evaluations=evaluations)
     n_spiral = int(excess0 // spiral_cost_ft)
-    spiral_ft = n_spiral * spiral_cost_ft
 
     if search == "linear":
+        spiral_ft = n_spiral * spiral_cost_ft
         e_ft, (left, path) = 0.0, (excess0, path0)
         while left - spiral_ft > LINEAR_TOLERANCE_FT and e_ft < MAX_EXTENSION_FT:
             e_ft += LINEAR_STEP_FT
             left, path = solve(e_ft)
         error = left - spiral_ft
     else:
-        e_ft, path, error = _solve_extension(solve, excess0 - spiral_ft, path0, spiral_ft,
-                                             spiral_cost_ft * g_dirty)
+        # Most spirals first; where the Dubins length jumps (the goal slipping
+        # behind the aircraft) no root may exist, and one turn fewer has one.
+        best = None
+        for n in range(n_spiral, -1, -1):
+            spiral_ft = n * spiral_cost_ft
+            e_ft, path, error = _solve_extension(solve, excess0 - spiral_ft, path0, spiral_ft,
+                                                 spiral_cost_ft * g_dirty)
+            if best is None or _preference(error) < _preference(best[3]):
+                best = (n, e_ft, path, error)
+            if abs(error) <= EXACT_TOLERANCE_FT / 2:
+                break
+        n_spiral, e_ft, path, error = best
     direction = _spiral_direction(path, spiral) if n_spiral else ""
     return _build(start, threshold, path, n_spiral, direction, e_ft, g_turn, g0, g_dirty, bank_deg,
                   reachable=error > -EXACT_TOLERANCE_FT, arrival_error_ft=error, deficit_ft=0.0,
@@ -139,18 +149,25 @@ def _solve_extension(solve, left0_ft, path0, spiral_ft, first_guess_ft):
     left, path = solve(e_ft)
     if abs(left - spiral_ft) <= EXACT_TOLERANCE_FT / 2:
         return e_ft, path, left - spiral_ft
+    best = min([(0.0, path0, left0_ft), (e_ft, path, left - spiral_ft)], key=lambda c: _preference(c[2]))
     grid = np.linspace(0.0, hi, 129)
     values = [residual(e) for e in grid]
-    best = (abs(left - spiral_ft), e_ft, path, left - spiral_ft)
     for a, b, fa, fb in zip(grid[:-1], grid[1:], values[:-1], values[1:]):
         if fa > 0.0 >= fb:
             e = brentq(residual, a, b, xtol=1e-4, rtol=1e-12)
             lf, p = solve(e)
-            if abs(lf - spiral_ft) < best[0]:
-                best = (abs(lf - spiral_ft), e, p, lf - spiral_ft)
-            if best[0] <= EXACT_TOLERANCE_FT / 2:
+            if _preference(lf - spiral_ft) < _preference(best[2]):
+                best = (e, p, lf - spiral_ft)
+            if abs(best[2]) <= EXACT_TOLERANCE_FT / 2:
                 break
-    return best[1], best[2], best[3]
+    return best
+
+
+def _preference(error_ft: float) -> tuple[int, float]:
+    """Order of merit of an arrival error: exact, then high (drag can lose it), then low."""
+    if abs(error_ft) <= EXACT_TOLERANCE_FT / 2:
+        return 0, abs(error_ft)
+    return (1, error_ft) if error_ft > 0 else (2, -error_ft)
 
 
 def _spiral_direction(path: dubins.DubinsPath, spiral: str) -> str:

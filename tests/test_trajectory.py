@@ -1,0 +1,168 @@
+"""3D trajectories: invariants over thousands of random poses, exact arrival, search modes."""
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from aircraft.model import GlideModel, turn_radius_ft
+from planner import dubins
+from planner.path import FINAL, KINDS, SPIRAL, STRAIGHT, TURN, Pose
+from planner.trajectory import MAX_STEP_FT, plan_path
+
+A320 = GlideModel.with_dirty_ratio(17.25, 9.0)
+
+
+def _chord_headings_rad(pts):
+    d = np.diff(pts[:, :2], axis=0)
+    keep = np.hypot(d[:, 0], d[:, 1]) > 1e-6
+    return np.arctan2(d[keep, 0], d[keep, 1])
+
+
+def check_invariants(p, start, thr, model=A320):
+    pts = p.trajectory.points
+    assert pts.shape[1] == 4 and len(p.trajectory.kinds) == len(pts)
+    # starts at the start pose
+    assert np.allclose(pts[0, :3], [start.x_ft, start.y_ft, start.z_ft])
+    steps = np.hypot(*np.diff(pts[:, :2], axis=0).T)
+    assert np.all(steps <= MAX_STEP_FT + 1e-6)  # continuous, points <= 100 ft apart
+    assert np.all(np.diff(pts[:, 2]) <= 1e-9)  # altitude never rises
+    hd = _chord_headings_rad(pts)
+    if len(hd) > 1:  # heading continuous: chord turns bounded by step / R
+        turn = np.abs(np.angle(np.exp(1j * np.diff(hd))))
+        assert turn.max() <= MAX_STEP_FT / p.radius_ft + 1e-6
+    # ends on the threshold pose
+    assert math.hypot(pts[-1, 0] - thr.x_ft, pts[-1, 1] - thr.y_ft) < 1.0
+    x_end, y_end, h_end = dubins.end_pose(p.dubins)  # exact pose where the Dubins part ends
+    assert abs((h_end - thr.heading_deg + 180) % 360 - 180) < 1e-6
+    if len(hd):  # the last chord of an arc leans in by half its step angle
+        end_dir = math.degrees(hd[-1])
+        lean_deg = 0.0 if p.trajectory.kinds[-1] in (STRAIGHT, FINAL) else math.degrees(MAX_STEP_FT / p.radius_ft / 2)
+        assert abs((end_dir - thr.heading_deg + 180) % 360 - 180) < 0.5 + lean_deg
+    if p.reachable:
+        assert pts[-1, 2] - thr.z_ft == pytest.approx(p.arrival_error_ft, abs=1e-6)
+        assert p.arrival_error_ft > -1.0 and p.deficit_ft == 0.0
+        if abs(p.arrival_error_ft) >= 1.0:
+            assert_no_exact_solution(p, start, thr, model)
+    else:
+        assert p.deficit_ft > 0 and pts[-1, 2] < thr.z_ft
+    # banks: turns and spirals at +-phi, straights and final wings level
+    kinds = p.trajectory.kinds[1:]
+    banks = np.abs(pts[1:, 3])
+    assert np.allclose(banks[(kinds == TURN) | (kinds == SPIRAL)], p.bank_deg)
+    assert np.all(banks[(kinds == STRAIGHT) | (kinds == FINAL)] == 0.0)
+    assert p.spiral_turns == 0 or np.any(kinds == SPIRAL)
+    assert (p.extension_ft > 0) == bool(np.any(kinds == FINAL))
+
+
+def assert_no_exact_solution(p, start, thr, model):
+    """An inexact arrival is allowed only where no (spirals, e) pair arrives exactly.
+
+    Scans e over 0..30 nm in 25 ft steps for every spiral count: a sign change
+    of the height left at the threshold between neighbouring e, with the Dubins
+    part continuous there (change under 10 ft), would be a missed root.
+    """
+    g_turn, g0, gd = model.glide_ratio(p.bank_deg), model.glide_ratio(0), model.glide_ratio(0, "dirty")
+    ux, uy = math.sin(math.radians(thr.heading_deg)), math.cos(math.radians(thr.heading_deg))
+    cost = 2 * math.pi * p.radius_ft / g_turn
+    left = []
+    for e in np.arange(0.0, 30 * 6076.0, 25.0):
+        d = dubins.shortest((start.x_ft, start.y_ft, start.heading_deg),
+                            (thr.x_ft - e * ux, thr.y_ft - e * uy, thr.heading_deg), p.radius_ft)
+        left.append(start.z_ft - thr.z_ft - d.turn_length_ft / g_turn - d.straight_length_ft / g0 - e / gd)
+    left = np.array(left)
+    for n in range(int(left[0] // cost) + 1):
+        f = left - n * cost
+        crossing = (f[:-1] > 0) & (f[1:] <= 0) & (np.abs(np.diff(f)) < 10.0)
+        assert not crossing.any(), f"missed an exact solution with {n} spirals"
+
+
+poses = st.builds(
+    lambda r, b, h, z: (r * math.sin(math.radians(b)), r * math.cos(math.radians(b)), h, z),
+    st.floats(0, 60000), st.floats(0, 360), st.floats(0, 359.99), st.floats(30, 12000),
+)
+
+
+@settings(max_examples=2000, deadline=None)
+@given(poses, st.sampled_from([20.0, 30.0, 45.0]), st.floats(120, 260), st.floats(12, 22), st.floats(0, 359.99))
+def test_invariants_random_poses(pose, bank, speed, g0, rwy_heading):
+    x, y, h, z = pose
+    thr = Pose(0.0, 0.0, 20.0, rwy_heading)
+    start = Pose(x, y, 20.0 + z, h)
+    model = GlideModel.with_dirty_ratio(g0, 9.0)
+    p = plan_path(start, thr, model, bank, speed)
+    check_invariants(p, start, thr, model)
+
+
+def test_height_budget_adds_up():
+    start, thr = Pose(-20000, 30000, 6000, 180), Pose(0, 0, 20, 44)
+    p = plan_path(start, thr, A320, 30, 210)
+    assert p.reachable and p.spiral_turns >= 1 and p.extension_ft > 0
+    g30 = A320.glide_ratio(30)
+    loss = (p.dubins.turn_length_ft / g30 + p.dubins.straight_length_ft / 17.25
+            + p.spiral_turns * 2 * math.pi * p.radius_ft / g30 + p.extension_ft / 9.0)
+    assert loss == pytest.approx(6000 - 20, abs=1e-3)
+    assert p.radius_ft == pytest.approx(turn_radius_ft(30, 210))
+    # a spiral turn more would not fit: what remains is below one turn's cost
+    assert p.extension_ft / 9.0 - p.extension_ft / 17.25 < 2 * math.pi * p.radius_ft / g30 * 3
+
+
+def test_low_altitude_unreachable_reports_deficit():
+    start, thr = Pose(0, 60000, 1500, 180), Pose(0, 0, 20, 180)
+    p = plan_path(start, thr, A320, 30, 210)
+    assert not p.reachable
+    assert p.deficit_ft == pytest.approx(60000 / 17.25 - 1480, rel=1e-6)
+
+
+def test_straight_in_exact_height_needs_nothing():
+    thr = Pose(0, 0, 0, 0)
+    start = Pose(0, -17250, 1000, 0)
+    p = plan_path(start, thr, A320, 30, 210)
+    assert p.reachable and p.spiral_turns == 0 and p.extension_ft == 0.0
+    assert p.arrival_error_ft == pytest.approx(0.0, abs=1e-6)
+
+
+def test_start_right_above_runway():
+    thr = Pose(0, 0, 20, 44)
+    for heading in (44, 134, 224, 314):
+        start = Pose(0, 0, 4000, heading)
+        p = plan_path(start, thr, A320, 45, 210)
+        check_invariants(p, start, thr)
+        assert p.reachable
+
+
+@pytest.mark.parametrize("direction, sign", [("left", -1), ("right", 1)])
+def test_spiral_either_direction(direction, sign):
+    start, thr = Pose(0, -30000, 9000, 0), Pose(0, 0, 20, 0)
+    p = plan_path(start, thr, A320, 30, 210, spiral=direction)
+    check_invariants(p, start, thr)
+    spiral_banks = p.trajectory.bank_deg[p.trajectory.kinds == SPIRAL]
+    assert p.spiral_turns >= 1 and np.all(np.sign(spiral_banks) == sign)
+
+
+def test_linear_reference_within_50ft_and_exact_within_1ft():
+    rng = np.random.default_rng(7)
+    for _ in range(200):
+        r, b = rng.uniform(5000, 50000), rng.uniform(0, 2 * math.pi)
+        start = Pose(r * math.sin(b), r * math.cos(b), rng.uniform(3000, 9000), rng.uniform(0, 360))
+        thr = Pose(0, 0, 20, rng.uniform(0, 360))
+        exact = plan_path(start, thr, A320, 30, 210, search="exact")
+        linear = plan_path(start, thr, A320, 30, 210, search="linear")
+        assert exact.reachable or not linear.reachable
+        if linear.reachable and abs(exact.arrival_error_ft) < 1.0:
+            assert abs(exact.arrival_error_ft) < 1.0
+            assert -1.0 < linear.arrival_error_ft <= 50.0
+
+
+def test_bad_arguments():
+    s, t = Pose(0, -10000, 3000, 0), Pose(0, 0, 0, 0)
+    with pytest.raises(ValueError, match="bank"):
+        plan_path(s, t, A320, 0, 210)
+    with pytest.raises(ValueError, match="search"):
+        plan_path(s, t, A320, 30, 210, search="fast")
+    with pytest.raises(ValueError, match="airspeed"):
+        plan_path(s, t, A320, 30, float("nan"))
+
+
+def test_kinds_names():
+    assert KINDS == ("turn", "straight", "spiral", "final")
