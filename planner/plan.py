@@ -1,0 +1,145 @@
+"""Plan from one aircraft state to every candidate site and bank, then rank."""
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+
+from aircraft.model import GlideModel, check_bank_deg
+from planner.geo import LocalFrame
+from planner.path import Pose
+from planner.ranking import rank, safety_metrics
+from planner.runways import LandingSite
+from planner.trajectory import PlannedPath, plan_path
+
+DEFAULT_BANKS_DEG = (20.0, 30.0, 45.0)
+
+
+@dataclass(frozen=True)
+class StartState:
+    """Aircraft state at the start of planning; heading true, altitude MSL."""
+
+    lat_deg: float
+    lon_deg: float
+    alt_ft: float
+    heading_deg: float
+    airspeed_kt: float  # true airspeed flown in the turns
+
+    def __post_init__(self) -> None:
+        check_state(self)
+
+
+def check_state(state: StartState) -> None:
+    checks = {
+        "lat": (state.lat_deg, -90.0, 90.0),
+        "lon": (state.lon_deg, -180.0, 180.0),
+        "alt_ft": (state.alt_ft, -1500.0, 60000.0),
+        "heading_deg": (state.heading_deg, 0.0, 360.0),
+        "airspeed_kt": (state.airspeed_kt, 1e-9, 1000.0),
+    }
+    for name, (value, lo, hi) in checks.items():
+        if not isinstance(value, (int, float)) or not math.isfinite(value) or not lo <= value <= hi:
+            raise ValueError(f"{name} must be a finite number in [{lo:g}, {hi:g}], got {value!r}")
+
+
+@dataclass(frozen=True, eq=False)
+class Candidate:
+    """One (site, bank) trajectory with its safety metrics and ranking."""
+
+    site: LandingSite
+    bank_deg: float
+    threshold: Pose  # local frame, z = runway elevation
+    path: PlannedPath
+    metrics: dict[str, float] | None = None
+    normalized: dict[str, float] | None = None
+    utility: float | None = None
+    rank: int | None = None
+
+    @property
+    def reachable(self) -> bool:
+        return self.path.reachable
+
+
+@dataclass(frozen=True, eq=False)
+class PlanSet:
+    frame: LocalFrame
+    start: Pose
+    candidates: tuple[Candidate, ...]  # ranked ones first (by rank), then unreachable
+    elapsed_ms: float
+
+    @property
+    def best(self) -> Candidate | None:
+        return self.candidates[0] if self.candidates and self.candidates[0].rank == 1 else None
+
+    @property
+    def closest_miss(self) -> Candidate | None:
+        """The unreachable candidate with the smallest height deficit."""
+        misses = [c for c in self.candidates if not c.reachable]
+        return min(misses, key=lambda c: c.path.deficit_ft) if misses else None
+
+
+def site_pose(frame: LocalFrame, site: LandingSite) -> Pose:
+    """Landing threshold pose of ``site`` in ``frame`` (z = elevation, grid heading)."""
+    x, y, _ = frame.to_local(site.lat_deg, site.lon_deg, site.elevation_ft)
+    return Pose(x, y, site.elevation_ft, frame.true_to_grid_deg(site.lat_deg, site.lon_deg, site.heading_deg))
+
+
+def start_pose(frame: LocalFrame, state: StartState) -> Pose:
+    x, y, _ = frame.to_local(state.lat_deg, state.lon_deg, state.alt_ft)
+    return Pose(x, y, state.alt_ft, frame.true_to_grid_deg(state.lat_deg, state.lon_deg, state.heading_deg))
+
+
+def plan_from_pose(
+    frame: LocalFrame,
+    start: Pose,
+    targets: Sequence[tuple[LandingSite, Pose]],
+    model: GlideModel,
+    banks_deg: Iterable[float],
+    airspeed_kt: float,
+    *,
+    search: str = "exact",
+) -> PlanSet:
+    """Plan to every (site, bank), rank the reachable ones (rank 1 = best)."""
+    t0 = time.perf_counter()
+    banks = [check_bank_deg(b) for b in banks_deg]
+    if not banks:
+        raise ValueError("bank: give at least one bank angle in (0, 90) deg")
+    raw: list[Candidate] = []
+    for site, pose in targets:
+        for bank in banks:
+            path = plan_path(start, pose, model, bank, airspeed_kt, search=search)
+            raw.append(Candidate(site=site, bank_deg=bank, threshold=pose, path=path))
+    reachable = [c for c in raw if c.reachable]
+    metrics = [safety_metrics(c.path.trajectory, (c.threshold.x_ft, c.threshold.y_ft, c.threshold.z_ft),
+                              c.path.turns, c.path.extension_ft) for c in reachable]
+    normalized, utilities, ranks = rank(metrics)
+    ranked = sorted(
+        (Candidate(c.site, c.bank_deg, c.threshold, c.path, m, n, u, r)
+         for c, m, n, u, r in zip(reachable, metrics, normalized, utilities, ranks)),
+        key=lambda c: c.rank,
+    )
+    missed = sorted((c for c in raw if not c.reachable), key=lambda c: c.path.deficit_ft)
+    elapsed_ms = (time.perf_counter() - t0) * 1e3
+    return PlanSet(frame=frame, start=start, candidates=tuple(ranked + missed), elapsed_ms=elapsed_ms)
+
+
+def plan(
+    state: StartState,
+    sites: Sequence[LandingSite],
+    model: GlideModel,
+    banks_deg: Iterable[float] = DEFAULT_BANKS_DEG,
+    *,
+    frame: LocalFrame | None = None,
+    search: str = "exact",
+) -> PlanSet:
+    """Plan from a geodetic state; the frame defaults to one centred on the start."""
+    t0 = time.perf_counter()
+    if not sites:
+        raise ValueError("no landing sites to plan to")
+    frame = frame or LocalFrame(state.lat_deg, state.lon_deg, 0.0)
+    targets = [(s, site_pose(frame, s)) for s in sites]
+    result = plan_from_pose(frame, start_pose(frame, state), targets, model, banks_deg,
+                            state.airspeed_kt, search=search)
+    elapsed_ms = (time.perf_counter() - t0) * 1e3
+    return PlanSet(result.frame, result.start, result.candidates, elapsed_ms)
