@@ -1,0 +1,219 @@
+"""Rerun recordings of planning results: runways, candidate trajectories, start.
+
+World coordinates are the planner's local frame: x east, y north, z MSL, all in
+feet (``world`` is logged RIGHT_HAND_Z_UP, static). Entity paths:
+
+* ``world/runways/<label>``: runway outline (LineStrips3D, static, labelled);
+* ``<entity>/candidates``: every candidate as a thin faint strip, reachable ones
+  blue, unreachable ones red (one row per call);
+* ``<entity>/chosen``: the chosen (default: best) plan, bold green, labelled;
+* ``world/start``: the start point (``write_plan_recording``).
+
+Faint candidates are thinned to at most ``max_points`` points each (first and
+last kept) so that recordings replanning every second stay small.
+"""
+from __future__ import annotations
+
+import math
+import os
+import re
+from collections.abc import Iterable, Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+import rerun as rr
+import rerun.blueprint as rrb
+
+from planner.path import Pose
+
+if TYPE_CHECKING:  # planner.plan pulls the aircraft model in; only needed for types
+    from planner.geo import LocalFrame
+    from planner.plan import Candidate, PlanSet
+    from planner.runways import LandingSite
+
+APPLICATION_ID = "glide-planner"
+RUNWAY_COLOR = (235, 235, 235, 255)
+REACHABLE_COLOR = (90, 160, 255, 110)
+UNREACHABLE_COLOR = (255, 90, 90, 90)
+CHOSEN_COLOR = (40, 255, 120, 255)
+START_COLOR = (255, 220, 0, 255)
+FAINT_RADIUS = rr.Radius.ui_points(0.6)
+BOLD_RADIUS = rr.Radius.ui_points(3.0)
+RUNWAY_RADIUS = rr.Radius.ui_points(1.5)
+#: Points kept per faint candidate strip.
+MAX_CANDIDATE_POINTS = 200
+
+
+def entity_part(label: str) -> str:
+    """``label`` as one entity-path part: "KLGA 04" -> "KLGA_04" (no '/', no spaces)."""
+    part = re.sub(r"[^A-Za-z0-9_.\-]+", "_", label.strip()).strip("_")
+    return part or "site"
+
+
+def runway_outline_ft(threshold: Pose, length_ft: float, width_ft: float) -> np.ndarray:
+    """Closed runway rectangle ``(5, 3)`` in the local frame, at ``threshold.z_ft``.
+
+    Starts at the landing threshold and runs ``length_ft`` along the grid heading;
+    corners: threshold left, threshold right, far right, far left, threshold left.
+    """
+    for name, value in (("length_ft", length_ft), ("width_ft", width_ft)):
+        if not (math.isfinite(value) and value > 0.0):
+            raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
+    h = math.radians(threshold.heading_deg)
+    along = np.array([math.sin(h), math.cos(h)])  # grid heading, clockwise from +y
+    right = np.array([math.cos(h), -math.sin(h)])
+    t = np.array([threshold.x_ft, threshold.y_ft])
+    half = 0.5 * width_ft * right
+    end = t + length_ft * along
+    xy = np.array([t - half, t + half, end + half, end - half, t - half])
+    return np.column_stack([xy, np.full(5, float(threshold.z_ft))])
+
+
+def log_world(rec: rr.RecordingStream, entity: str = "world") -> None:
+    """Static world axes: x east, y north, z up (MSL feet)."""
+    rec.log(entity, rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+
+
+def _unique_sites(sites_with_poses: Iterable[tuple[LandingSite, Pose | None]]) -> list[tuple[LandingSite, Pose | None]]:
+    seen: dict[str, tuple[LandingSite, Pose | None]] = {}
+    for site, pose in sites_with_poses:
+        seen.setdefault(site.label, (site, pose))
+    return list(seen.values())
+
+
+def log_runways(
+    rec: rr.RecordingStream,
+    frame: LocalFrame | None,
+    sites_with_poses: Iterable[tuple[LandingSite, Pose | None]],
+    *,
+    entity: str = "world/runways",
+) -> list[str]:
+    """Static outline of each runway (from the landing threshold on) under ``entity/<label>``.
+
+    A ``None`` pose is computed from ``frame``. Sites repeated (one per bank) are
+    logged once. Returns the entity paths logged.
+    """
+    paths: list[str] = []
+    used: set[str] = set()
+    for site, pose in _unique_sites(sites_with_poses):
+        if pose is None:
+            if frame is None:
+                raise ValueError(f"{site.label}: give its threshold pose or a frame to compute it")
+            from planner.plan import site_pose
+
+            pose = site_pose(frame, site)
+        length = getattr(site, "landing_length_ft", site.length_ft)
+        part = entity_part(site.label)
+        name, i = part, 2
+        while name in used:  # two labels sanitised to the same part
+            name, i = f"{part}_{i}", i + 1
+        used.add(name)
+        path = f"{entity}/{name}"
+        rec.log(path, rr.LineStrips3D([runway_outline_ft(pose, length, site.width_ft)], colors=[RUNWAY_COLOR],
+                                      radii=[RUNWAY_RADIUS], labels=[site.label], show_labels=True), static=True)
+        paths.append(path)
+    return paths
+
+
+def thin_points(points: np.ndarray, max_points: int) -> np.ndarray:
+    """Every k-th row of ``points`` so at most ``max_points`` remain, last row kept."""
+    n = len(points)
+    if max_points < 2:
+        raise ValueError(f"max_points must be >= 2, got {max_points!r}")
+    if n <= max_points:
+        return points
+    step = math.ceil((n - 1) / (max_points - 1))
+    idx = np.arange(0, n, step)
+    if idx[-1] != n - 1:
+        idx = np.append(idx, n - 1)
+    return points[idx]
+
+
+def candidate_label(c: Candidate) -> str:
+    return f"{c.site.label} {c.bank_deg:g}deg" + (f" #{c.rank}" if c.rank is not None else "")
+
+
+def log_candidates(
+    rec: rr.RecordingStream,
+    entity: str,
+    candidates: Sequence[Candidate],
+    *,
+    max_points: int = MAX_CANDIDATE_POINTS,
+    static: bool = False,
+) -> None:
+    """All ``candidates`` as one faint LineStrips3D row (reachable blue, unreachable red)."""
+    strips = [thin_points(c.path.trajectory.points[:, :3], max_points) for c in candidates]
+    colors = [REACHABLE_COLOR if c.reachable else UNREACHABLE_COLOR for c in candidates]
+    rec.log(entity, rr.LineStrips3D(strips, colors=colors, radii=FAINT_RADIUS), static=static)
+
+
+def log_chosen(rec: rr.RecordingStream, entity: str, chosen: Candidate | None, *, static: bool = False) -> None:
+    """The chosen plan in bold, labelled; ``None`` clears ``entity`` (no plan flown)."""
+    if chosen is None:
+        rec.log(entity, rr.Clear(recursive=False), static=static)
+        return
+    rec.log(entity, rr.LineStrips3D([chosen.path.trajectory.points[:, :3]], colors=[CHOSEN_COLOR],
+                                    radii=[BOLD_RADIUS], labels=[candidate_label(chosen)], show_labels=True),
+            static=static)
+
+
+def log_plan_set(
+    rec: rr.RecordingStream,
+    planset: PlanSet,
+    *,
+    entity: str = "world/plans",
+    chosen: Candidate | None = None,
+    max_points: int = MAX_CANDIDATE_POINTS,
+    static: bool = False,
+) -> None:
+    """``entity/candidates`` (faint) and ``entity/chosen`` (bold; default ``planset.best``)."""
+    log_candidates(rec, f"{entity}/candidates", planset.candidates, max_points=max_points, static=static)
+    log_chosen(rec, f"{entity}/chosen", chosen if chosen is not None else planset.best, static=static)
+
+
+def log_start(rec: rr.RecordingStream, start: Pose, *, entity: str = "world/start", static: bool = True) -> None:
+    rec.log(entity, rr.Points3D([[start.x_ft, start.y_ft, start.z_ft]], colors=[START_COLOR],
+                                radii=[rr.Radius.ui_points(6.0)], labels=["start"]), static=static)
+
+
+def log_frame_property(rec: rr.RecordingStream, frame: LocalFrame) -> None:
+    """The local frame's origin as a recording property (``frame``)."""
+    rec.send_property("frame", rr.AnyValues(lat0_deg=frame.lat0_deg, lon0_deg=frame.lon0_deg, h0_ft=frame.h0_ft))
+
+
+def plan_blueprint() -> rrb.Blueprint:
+    """Default layout: one 3D view of ``world``."""
+    return rrb.Blueprint(rrb.Spatial3DView(origin="world", name="glide plans"), collapse_panels=False)
+
+
+def write_plan_recording(
+    path: str | os.PathLike,
+    planset: PlanSet,
+    *,
+    application_id: str = APPLICATION_ID,
+    recording_id: str | None = None,
+    overwrite: bool = True,
+) -> Path:
+    """Write runways, every candidate, the best plan and the start to ``path`` (.rrd).
+
+    ``overwrite`` defaults to True because ``python -m planner --rrd`` checks
+    ``--force`` itself; pass False to raise FileExistsError on an existing file.
+    """
+    path = Path(path)
+    if path.exists() and not overwrite:
+        raise FileExistsError(f"{path} exists; refusing to overwrite it (pass overwrite=True)")
+    if not path.parent.is_dir():
+        raise FileNotFoundError(f"folder {path.parent} does not exist (recording {path})")
+    rec = rr.RecordingStream(application_id, recording_id=recording_id)
+    rec.save(path, default_blueprint=plan_blueprint())
+    try:
+        log_world(rec)
+        log_frame_property(rec, planset.frame)
+        log_runways(rec, planset.frame, ((c.site, c.threshold) for c in planset.candidates))
+        log_plan_set(rec, planset, static=True)
+        log_start(rec, planset.start)
+        rec.flush()
+    finally:
+        rec.disconnect()
+    return path

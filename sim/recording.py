@@ -1,0 +1,299 @@
+"""Rerun recording of a closed-loop run: flown path, replans, events, time series.
+
+Timeline ``sim_time`` (a duration, seconds of simulated time). Entity paths:
+
+* ``world`` (static RIGHT_HAND_Z_UP; x east, y north, z MSL, ft) and
+  ``world/runways/<label>`` (static outlines, ``log_runways``);
+* ``world/replans/candidates``: every replan's candidates, faint (one row per
+  ``log_replan``); ``world/plan/chosen``: the plan being flown, bold;
+* ``world/flown``: Points3D of the aircraft position, decimated to
+  ``flown_rate_hz`` (the first sample of each 1/rate bin of sim time);
+* ``plots/altitude_ft``, ``plots/airspeed_kt``, ``plots/g_hat``,
+  ``plots/g0_estimate``, ``plots/cross_track_ft``: Scalars, every sample whose
+  value is finite (NaN = "not available", not sent);
+* ``events``: TextLog "<kind>: <text>" with a level, plus AnyValues ``kind``.
+
+Per-step samples are buffered in memory by ``add_samples`` and sent with
+``send_columns`` in batches (``flush``, every ``flush_every`` samples, and
+``close``): never one log call per physics step. About 0.15 s per 100,000
+per-step samples (buffering, all five series and the flown points, close).
+"""
+from __future__ import annotations
+
+import math
+import os
+import re
+import warnings
+from collections.abc import Iterable
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+import rerun as rr
+import rerun.blueprint as rrb
+
+from planner import record
+
+if TYPE_CHECKING:
+    from planner.geo import LocalFrame
+    from planner.path import Pose
+    from planner.plan import Candidate, PlanSet
+    from planner.runways import LandingSite
+
+APPLICATION_ID = "glide-dddas"
+TIMELINE = "sim_time"
+FLOWN = "world/flown"
+REPLANS = "world/replans/candidates"
+CHOSEN = "world/plan/chosen"
+EVENTS = "events"
+#: Sample field -> plot entity, in ``add_samples`` order after t, x, y, z.
+SERIES = {
+    "alt_ft": "plots/altitude_ft",
+    "kcas": "plots/airspeed_kt",
+    "g_hat": "plots/g_hat",
+    "g0": "plots/g0_estimate",
+    "cross_track_ft": "plots/cross_track_ft",
+}
+SERIES_NAMES = {
+    "plots/altitude_ft": "altitude ft MSL",
+    "plots/airspeed_kt": "airspeed KCAS",
+    "plots/g_hat": "g_hat (measured glide ratio)",
+    "plots/g0_estimate": "g0 estimate",
+    "plots/cross_track_ft": "cross-track error ft",
+}
+#: Event kinds and their TextLog level; other kinds are INFO.
+EVENT_LEVELS = {
+    "replan": "DEBUG",
+    "plan_switch": "INFO",
+    "config": "INFO",
+    "g0_update": "INFO",
+    "touchdown": "INFO",
+    "no_reachable_site": "WARN",
+    "error": "ERROR",
+}
+LEVELS = ("CRITICAL", "ERROR", "WARN", "INFO", "DEBUG", "TRACE")
+FLOWN_COLOR = (255, 170, 0, 255)
+_KIND = re.compile(r"[a-z][a-z0-9_]*\Z")
+_NCOL = 9  # t, x, y, z, alt, kcas, g_hat, g0, cross_track
+_SCALAR_TYPES = (float, int, np.floating, np.integer)
+NAN = float("nan")
+
+
+def _ns(t_s: np.ndarray) -> np.ndarray:
+    """Seconds -> timedelta64[ns], rounded (rerun would truncate float seconds)."""
+    return np.round(np.asarray(t_s, dtype=float) * 1e9).astype(np.int64).astype("timedelta64[ns]")
+
+
+def flight_blueprint() -> rrb.Blueprint:
+    """3D view of ``world`` (flown path as a trail up to the cursor), plots, event log."""
+    trail = rrb.VisibleTimeRanges(timeline=TIMELINE, start=rrb.TimeRangeBoundary.infinite(),
+                                  end=rrb.TimeRangeBoundary.cursor_relative())
+    return rrb.Blueprint(
+        rrb.Horizontal(
+            rrb.Spatial3DView(origin="world", name="flight", overrides={f"/{FLOWN}": trail}),
+            rrb.Vertical(
+                rrb.TimeSeriesView(origin="plots/altitude_ft", name="altitude (ft MSL)"),
+                rrb.TimeSeriesView(origin="plots/airspeed_kt", name="airspeed (KCAS)"),
+                rrb.TimeSeriesView(origin="plots", contents=["plots/g_hat", "plots/g0_estimate"],
+                                   name="glide ratio"),
+                rrb.TimeSeriesView(origin="plots/cross_track_ft", name="cross-track (ft)"),
+                rrb.TextLogView(origin=EVENTS, name="events"),
+            ),
+            column_shares=[3, 2],
+        ),
+        rrb.TimePanel(timeline=TIMELINE),
+    )
+
+
+def check_new_path(path: str | os.PathLike, overwrite: bool) -> Path:
+    """``path`` as a Path; FileExistsError if it exists and ``overwrite`` is False."""
+    path = Path(path)
+    if path.is_dir():
+        raise IsADirectoryError(f"recording path {path} is a folder; give a file name such as run.rrd")
+    if path.exists() and not overwrite:
+        raise FileExistsError(f"recording {path} already exists; refusing to overwrite it "
+                              "(pass overwrite=True, or choose another file name)")
+    if not path.parent.is_dir():
+        raise FileNotFoundError(f"folder {path.parent} does not exist (recording {path})")
+    return path
+
+
+class FlightRecorder:
+    """Records one closed-loop run to an .rrd file; use as a context manager or call ``close``."""
+
+    def __init__(
+        self,
+        path: str | os.PathLike,
+        frame: LocalFrame | None,
+        *,
+        application_id: str = APPLICATION_ID,
+        recording_id: str | None = None,
+        overwrite: bool = False,
+        flown_rate_hz: float = 10.0,
+        flush_every: int = 20_000,
+        max_candidate_points: int = 120,
+    ) -> None:
+        if not (math.isfinite(flown_rate_hz) and flown_rate_hz > 0.0):
+            raise ValueError(f"flown_rate_hz must be a finite number > 0, got {flown_rate_hz!r}")
+        if flush_every < 1:
+            raise ValueError(f"flush_every must be >= 1, got {flush_every!r}")
+        self.path = check_new_path(path, overwrite)
+        self.frame = frame
+        self.flown_rate_hz = float(flown_rate_hz)
+        self.flush_every = int(flush_every)
+        self.max_candidate_points = int(max_candidate_points)
+        self.samples_added = 0
+        self.replans_logged = 0
+        self._rows: list[tuple] = []
+        self._blocks: list[np.ndarray] = []
+        self._buffered = 0
+        self._last_bin: float | None = None
+        self._closed = False
+        self._rec = rr.RecordingStream(application_id, recording_id=recording_id)
+        self._rec.set_log_time_enabled(False)  # sim_time is the only timeline
+        self._rec.save(self.path, default_blueprint=flight_blueprint())
+        record.log_world(self._rec)
+        if frame is not None:
+            record.log_frame_property(self._rec, frame)
+        for entity, name in SERIES_NAMES.items():
+            self._rec.log(entity, rr.SeriesLines(names=name), static=True)
+        self._rec.log(FLOWN, rr.Points3D.from_fields(colors=[FLOWN_COLOR], radii=[rr.Radius.ui_points(1.5)]),
+                      static=True)
+
+    @property
+    def recording(self) -> rr.RecordingStream:
+        """The underlying stream, for extra logging by the caller."""
+        return self._rec
+
+    @property
+    def recording_id(self) -> str:
+        return self._rec.get_recording_id()
+
+    # ------------------------------------------------------------ geometry
+
+    def log_runways(self, sites_with_poses: Iterable[tuple[LandingSite, Pose | None]]) -> list[str]:
+        """Static runway outlines (poses ``None`` are computed from the frame)."""
+        self._check_open()
+        return record.log_runways(self._rec, self.frame, sites_with_poses)
+
+    def log_replan(self, t_s: float, planset: PlanSet, chosen: Candidate | None) -> None:
+        """A replan at ``t_s``: all its candidates faint, ``chosen`` bold (None clears it)."""
+        self._check_open()
+        self._set_time(t_s)
+        record.log_candidates(self._rec, REPLANS, planset.candidates, max_points=self.max_candidate_points)
+        record.log_chosen(self._rec, CHOSEN, chosen)
+        self.replans_logged += 1
+
+    def log_event(self, t_s: float, kind: str, text: str, *, level: str | None = None) -> None:
+        """A TextLog line "<kind>: <text>" under ``events``; level from EVENT_LEVELS unless given."""
+        self._check_open()
+        if not (isinstance(kind, str) and _KIND.match(kind)):
+            raise ValueError(f"event kind must be lower_snake_case (e.g. 'plan_switch'), got {kind!r}")
+        level = (level or EVENT_LEVELS.get(kind, "INFO")).upper()
+        if level not in LEVELS:
+            raise ValueError(f"level must be one of {', '.join(LEVELS)}, got {level!r}")
+        self._set_time(t_s)
+        self._rec.log(EVENTS, rr.TextLog(f"{kind}: {text}", level=level), rr.AnyValues(kind=kind))
+
+    def _set_time(self, t_s: float) -> None:
+        if not (isinstance(t_s, _SCALAR_TYPES) and math.isfinite(t_s)):
+            raise ValueError(f"t_s must be a finite number of seconds, got {t_s!r}")
+        self._rec.set_time(TIMELINE, duration=np.timedelta64(round(float(t_s) * 1e9), "ns"))
+
+    # ------------------------------------------------------------ samples
+
+    def add_samples(self, t_s, x_ft, y_ft, z_ft, alt_ft, kcas, g_hat=NAN, g0=NAN, cross_track_ft=NAN) -> None:
+        """Buffer one step (scalars) or many (equal-length 1-D arrays, scalars broadcast).
+
+        x/y/z are the local frame position (ft, z MSL) for the flown path; NaN
+        marks a value as not available (no point / no plot sample).
+        """
+        if self._closed:
+            raise RuntimeError(f"recorder for {self.path} is closed")
+        if isinstance(t_s, _SCALAR_TYPES):
+            if not math.isfinite(t_s):
+                raise ValueError(f"t_s must be finite, got {t_s!r}")
+            self._rows.append((t_s, x_ft, y_ft, z_ft, alt_ft, kcas, g_hat, g0, cross_track_ft))
+            self._buffered += 1
+        else:
+            cols = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in
+                                         (t_s, x_ft, y_ft, z_ft, alt_ft, kcas, g_hat, g0, cross_track_ft)))
+            if cols[0].ndim != 1:
+                raise ValueError(f"t_s must be a scalar or a 1-D array, got shape {cols[0].shape}")
+            if not np.all(np.isfinite(cols[0])):
+                raise ValueError("t_s must be finite")
+            self._move_rows()
+            self._blocks.append(np.column_stack(cols))
+            self._buffered += len(cols[0])
+        if self._buffered >= self.flush_every:
+            self.flush()
+
+    def _move_rows(self) -> None:
+        if self._rows:
+            self._blocks.append(np.array(self._rows, dtype=float).reshape(-1, _NCOL))
+            self._rows = []
+
+    def flush(self) -> int:
+        """Send the buffered samples (send_columns, one call per entity); returns how many."""
+        if self._closed:
+            return 0
+        self._move_rows()
+        if not self._blocks:
+            return 0
+        data = self._blocks[0] if len(self._blocks) == 1 else np.concatenate(self._blocks)
+        self._blocks = []
+        self._buffered = 0
+        t = data[:, 0]
+        t_ns = _ns(t)
+        for i, entity in enumerate(SERIES.values(), start=4):
+            v = data[:, i]
+            keep = np.isfinite(v)
+            if keep.any():
+                self._rec.send_columns(entity, indexes=[rr.TimeColumn(TIMELINE, duration=t_ns[keep])],
+                                       columns=rr.Scalars.columns(scalars=v[keep]), strict=True)
+        self._send_flown(t, t_ns, data[:, 1:4])
+        self._rec.flush(timeout_sec=0.0)  # start writing, don't wait
+        self.samples_added += len(data)
+        return len(data)
+
+    def _send_flown(self, t: np.ndarray, t_ns: np.ndarray, xyz: np.ndarray) -> None:
+        ok = np.all(np.isfinite(xyz), axis=1)
+        t, t_ns, xyz = t[ok], t_ns[ok], xyz[ok]
+        if not len(t):
+            return
+        bins = np.floor(t * self.flown_rate_hz)
+        keep = np.empty(len(bins), dtype=bool)
+        keep[0] = self._last_bin is None or bins[0] != self._last_bin
+        keep[1:] = bins[1:] != bins[:-1]
+        self._last_bin = float(bins[-1])
+        if keep.any():
+            self._rec.send_columns(FLOWN, indexes=[rr.TimeColumn(TIMELINE, duration=t_ns[keep])],
+                                   columns=rr.Points3D.columns(positions=xyz[keep]), strict=True)
+
+    # ------------------------------------------------------------ lifetime
+
+    def close(self) -> None:
+        """Flush everything and finish the file (footer included); idempotent."""
+        if self._closed:
+            return
+        try:
+            self.flush()
+            self._rec.flush()
+        finally:
+            self._closed = True
+            self._rec.disconnect()
+
+    def _check_open(self) -> None:
+        if self._closed:
+            raise RuntimeError(f"recorder for {self.path} is closed")
+
+    def __enter__(self) -> FlightRecorder:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def __del__(self) -> None:
+        if not getattr(self, "_closed", True) and getattr(self, "_buffered", 0):
+            warnings.warn(f"FlightRecorder for {self.path} was not closed; {self._buffered} buffered "
+                          "samples are lost", ResourceWarning, stacklevel=2)

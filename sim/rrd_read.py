@@ -1,0 +1,215 @@
+"""Read an .rrd recording back (rerun 0.41 ``rerun.chunk.RrdReader``) to check its contents.
+
+``RrdReader(path).stream()`` yields the recording's chunks as written; each
+``Chunk.to_record_batch()`` is a pyarrow RecordBatch with the row ids
+(``rerun.controls.RowId``), one column per timeline (``sim_time`` is
+``duration[ns]``) and one list column per component (``Scalars:scalars``,
+``Points3D:positions``, ``TextLog:text``, ...). ``RrdReader.blueprints()`` lists
+the blueprint store saved alongside. No datafusion needed.
+"""
+from __future__ import annotations
+
+import os
+import re
+from collections import defaultdict
+from typing import Any
+
+import numpy as np
+import pyarrow as pa
+import pyarrow.compute as pc
+from rerun.chunk import RrdReader
+
+TIMELINE = "sim_time"
+ROW_ID = "rerun.controls.RowId"
+SCALARS = "Scalars:scalars"
+POSITIONS = "Points3D:positions"
+STRIPS = "LineStrips3D:strips"
+TEXT = "TextLog:text"
+LEVEL = "TextLog:level"
+KIND = "kind"
+REPLANS = "world/replans/candidates"
+
+
+def entity_name(chunk_path: str) -> str:
+    """'/world/runways/KLGA\\ 04' -> 'world/runways/KLGA 04' (as logged)."""
+    return re.sub(r"\\(.)", r"\1", chunk_path).lstrip("/")
+
+
+def _lengths(col: pa.ChunkedArray | pa.Array) -> np.ndarray:
+    """Items per row of a list column (null rows count 0)."""
+    return pc.fill_null(pc.list_value_length(col), 0).to_numpy(zero_copy_only=False).astype(np.int64)
+
+
+def _time_s(batch: pa.RecordBatch, timeline: str) -> np.ndarray | None:
+    if timeline not in batch.schema.names:
+        return None
+    col = batch.column(timeline)
+    ns = col.cast(pa.int64()).to_numpy(zero_copy_only=False)
+    return ns.astype(np.float64) / 1e9
+
+
+def _batches(path: str | os.PathLike, entity: str | None = None):
+    stream = RrdReader(path).stream()
+    if entity is not None:
+        stream = stream.filter(content="/" + entity.lstrip("/"))
+    for chunk in stream:
+        yield entity_name(chunk.entity_path), chunk.is_static, chunk.to_record_batch()
+
+
+def _firsts(col) -> list[Any]:
+    """First item of each list row (None for null/empty rows)."""
+    return [v[0] if v else None for v in col.to_pylist()]
+
+
+def events(path: str | os.PathLike, entity: str = "events") -> list[dict[str, Any]]:
+    """TextLog rows of ``entity`` in logging order: t_s, kind, level, text (kind prefix removed)."""
+    rows = []
+    for _, _, batch in _batches(path, entity):
+        if TEXT not in batch.schema.names:
+            continue
+        n = batch.num_rows
+        ids = batch.column(ROW_ID).to_pylist()
+        t = _time_s(batch, TIMELINE)
+        text = _firsts(batch.column(TEXT))
+        level = _firsts(batch.column(LEVEL)) if LEVEL in batch.schema.names else [None] * n
+        kind = _firsts(batch.column(KIND)) if KIND in batch.schema.names else [None] * n
+        for i in range(n):
+            if text[i] is None:
+                continue
+            k, body = kind[i], text[i]
+            if k and body.startswith(f"{k}: "):
+                body = body[len(k) + 2:]
+            rows.append((ids[i], {"t_s": None if t is None else float(t[i]), "kind": k,
+                                  "level": level[i], "text": body}))
+    rows.sort(key=lambda r: r[0])  # row ids (TUIDs) sort in logging order
+    return [r for _, r in rows]
+
+
+def _series(path, entity: str, component: str, timeline: str):
+    times, values = [], []
+    for _, static, batch in _batches(path, entity):
+        if static or component not in batch.schema.names:
+            continue
+        t = _time_s(batch, timeline)
+        if t is None:
+            continue
+        col = batch.column(component)
+        counts = _lengths(col)
+        times.append(np.repeat(t, counts))
+        values.append(col.flatten())
+    return times, values
+
+
+def scalar_series(path: str | os.PathLike, entity: str, *, timeline: str = TIMELINE) -> tuple[np.ndarray, np.ndarray]:
+    """(t_s, values) of a Scalars entity, sorted by time (stable)."""
+    times, values = _series(path, entity, SCALARS, timeline)
+    if not times:
+        return np.zeros(0), np.zeros(0)
+    t = np.concatenate(times)
+    v = np.concatenate([a.to_numpy(zero_copy_only=False) for a in values]).astype(np.float64)
+    order = np.argsort(t, kind="stable")
+    return t[order], v[order]
+
+
+def point_series(path: str | os.PathLike, entity: str = "world/flown", *,
+                 timeline: str = TIMELINE) -> tuple[np.ndarray, np.ndarray]:
+    """(t_s, (N, 3) positions) of a Points3D entity, sorted by time (stable)."""
+    times, values = _series(path, entity, POSITIONS, timeline)
+    if not times:
+        return np.zeros(0), np.zeros((0, 3))
+    t = np.concatenate(times)
+    xyz = np.concatenate([a.flatten().to_numpy(zero_copy_only=False).reshape(-1, 3) for a in values])
+    order = np.argsort(t, kind="stable")
+    return t[order], xyz[order].astype(np.float64)
+
+
+def line_strips(path: str | os.PathLike, entity: str, *,
+                timeline: str = TIMELINE) -> list[tuple[float | None, list[np.ndarray]]]:
+    """Rows of a LineStrips3D entity in logging order: (t_s or None if static, [(n, 3) strips])."""
+    rows = []
+    for _, _, batch in _batches(path, entity):
+        if STRIPS not in batch.schema.names:
+            continue
+        t = _time_s(batch, timeline)
+        ids = batch.column(ROW_ID).to_pylist()
+        for i, row in enumerate(batch.column(STRIPS).to_pylist()):
+            if row is None:
+                continue
+            strips = [np.asarray(s, dtype=np.float64).reshape(-1, 3) for s in row]
+            rows.append((ids[i], (None if t is None else float(t[i]), strips)))
+    rows.sort(key=lambda r: r[0])
+    return [r for _, r in rows]
+
+
+def blueprint_info(path: str | os.PathLike) -> dict[str, Any]:
+    """Whether a blueprint is stored, its view classes and origins, the time panel's timeline."""
+    reader = RrdReader(path)
+    stores = reader.blueprints()
+    views: list[dict[str, str]] = []
+    timeline = None
+    for store in stores:
+        for chunk in reader.stream(store=store):
+            batch = chunk.to_record_batch()
+            names = batch.schema.names
+            if "ViewBlueprint:class_identifier" in names:
+                cls = _firsts(batch.column("ViewBlueprint:class_identifier"))
+                origin = (_firsts(batch.column("ViewBlueprint:space_origin"))
+                          if "ViewBlueprint:space_origin" in names else [None] * len(cls))
+                views += [{"class": c, "origin": o} for c, o in zip(cls, origin) if c]
+            if "TimePanelBlueprint:timeline" in names:
+                timeline = next((s for s in _firsts(batch.column("TimePanelBlueprint:timeline")) if s), timeline)
+    return {"present": bool(stores), "views": views, "timeline": timeline}
+
+
+def summarize_rrd(path: str | os.PathLike) -> dict[str, Any]:
+    """What a recording holds.
+
+    Keys: ``application_id``, ``recording_id``, ``entities`` (sorted paths as
+    logged), ``rows`` (entity -> rows on a timeline), ``static_rows`` (entity ->
+    static rows), ``properties`` (recording properties, e.g. ``frame``), ``components`` (entity -> component names), ``scalars``
+    (entity -> scalar samples), ``points`` (entity -> Points3D positions),
+    ``strips`` (entity -> line strips in all rows), ``replans`` (rows of
+    world/replans/candidates), ``events`` (see ``events``), ``timelines``,
+    ``blueprint`` (see ``blueprint_info``).
+    """
+    reader = RrdReader(path)
+    recs = reader.recordings()
+    if not recs:
+        raise ValueError(f"{path}: no recording store in the file")
+    rows: dict[str, int] = defaultdict(int)
+    static_rows: dict[str, int] = defaultdict(int)
+    properties: dict[str, dict[str, Any]] = {}
+    components: dict[str, set[str]] = defaultdict(set)
+    counts = {SCALARS: defaultdict(int), POSITIONS: defaultdict(int), STRIPS: defaultdict(int)}
+    timelines: set[str] = set()
+    for entity, is_static, batch in _batches(path):
+        if entity.startswith("__properties"):
+            if entity != "__properties":  # the SDK's own RecordingInfo
+                properties[entity.removeprefix("__properties/")] = {
+                    n: _firsts(batch.column(n))[0] for n in batch.schema.names if n != ROW_ID}
+            continue
+        (static_rows if is_static else rows)[entity] += batch.num_rows
+        for field in batch.schema:
+            kind = (field.metadata or {}).get(b"rerun:kind")
+            if kind == b"index":
+                timelines.add(field.name)
+            elif kind == b"data":
+                components[entity].add(field.name)
+                if field.name in counts and not (is_static and field.name == SCALARS):
+                    counts[field.name][entity] += int(_lengths(batch.column(field.name)).sum())
+    return {
+        "application_id": recs[0].application_id,
+        "recording_id": recs[0].recording_id,
+        "entities": sorted(set(rows) | set(static_rows)),
+        "rows": dict(rows),
+        "static_rows": dict(static_rows),
+        "properties": properties,
+        "components": {e: sorted(c) for e, c in components.items()},
+        "scalars": dict(counts[SCALARS]),
+        "points": dict(counts[POSITIONS]),
+        "strips": dict(counts[STRIPS]),
+        "replans": rows.get(REPLANS, 0),
+        "events": events(path),
+        "timelines": sorted(timelines),
+        "blueprint": blueprint_info(path),
+    }
