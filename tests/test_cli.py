@@ -124,3 +124,17 @@ def test_help_explains():
     out = subprocess.run([sys.executable, "-m", "planner", "--help"], capture_output=True, text=True).stdout
     for flag in ("--lat", "--magnetic-variation-deg", "--within-nm", "--sites", "--batch", "--search", "--rrd"):
         assert flag in out
+
+
+def test_rrd_recording_read_back(tmp_path, capsys):
+    from sim.rrd_read import summarize_rrd
+
+    path = tmp_path / "plan.rrd"
+    code, out, _ = run(T4 + ["--airport", "KLGA", "--bank", "30", "45", "--rrd", str(path)], capsys)
+    assert code == 0 and path.exists()
+    summary = summarize_rrd(path)
+    assert any(e.startswith("/world/runways/KLGA_04") or e.startswith("world/runways/KLGA_04")
+               for e in summary["entities"])
+    assert any("plans/chosen" in e for e in summary["entities"])
+    code, _, err = run(T4 + ["--airport", "KLGA", "--rrd", str(path)], capsys)
+    assert code == 2 and "--force" in err

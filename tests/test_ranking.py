@@ -1,0 +1,48 @@
+"""Safety metrics and ranking (method.md section 4)."""
+import numpy as np
+import pytest
+from hypothesis import given, strategies as st
+
+from planner.path import FINAL, TURN, Trajectory
+from planner.ranking import HEIGHT_FLOOR_FT, METRICS, normalise, rank, safety_metrics
+
+
+def test_normalise_directions_and_ties():
+    assert normalise([1, 2, 3], True) == [0.0, 0.5, 1.0]
+    assert normalise([1, 2, 3], False) == [1.0, 0.5, 0.0]
+    assert normalise([5, 5, 5], True) == [1.0, 1.0, 1.0]
+    assert normalise([5, 5], False) == [1.0, 1.0]
+    assert normalise([], True) == []
+
+
+def test_metrics_of_a_known_path():
+    pts = np.array([[0, 1000, 120, 0], [0, 0, 20, 30], [0, 0, 10, 30]], dtype=float)
+    traj = Trajectory(points=pts, kinds=np.array([TURN, TURN, FINAL]))
+    m = safety_metrics(traj, (0, 0, 20), turns=2, extension_ft=500)
+    assert m["avg_altitude_ft"] == pytest.approx((100 + 0 - 10) / 3)
+    assert m["avg_distance_ft"] == pytest.approx((np.hypot(1000, 100) + 0 + 10) / 3)
+    assert m["avg_bank_over_height"] == pytest.approx((0 + 30 / HEIGHT_FLOOR_FT + 30 / HEIGHT_FLOOR_FT) / 3)
+    assert m["length_ft"] == pytest.approx(np.hypot(1000, 100) + 10)
+    assert m["turns"] == 2 and m["extension_ft"] == 500
+
+
+def test_rank_orders_by_utility():
+    rows = [dict(avg_altitude_ft=1000, avg_distance_ft=9000, avg_bank_over_height=0.01, turns=2, length_ft=40000,
+                 extension_ft=8000),
+            dict(avg_altitude_ft=1500, avg_distance_ft=8000, avg_bank_over_height=0.005, turns=1, length_ft=30000,
+                 extension_ft=9000)]
+    normalized, utilities, ranks = rank(rows)
+    assert ranks == [2, 1]
+    assert utilities[1] == pytest.approx(1.0) and utilities[0] == pytest.approx(0.0)
+    assert set(normalized[0]) == set(METRICS)
+
+
+@given(st.lists(st.lists(st.floats(0, 1e5), min_size=6, max_size=6), min_size=1, max_size=12))
+def test_rank_is_a_permutation_and_normalised_in_unit_range(values):
+    rows = [dict(zip(METRICS, v)) for v in values]
+    normalized, utilities, ranks = rank(rows)
+    assert sorted(ranks) == list(range(1, len(rows) + 1))
+    for row in normalized:
+        assert all(0.0 <= x <= 1.0 + 1e-12 for x in row.values())
+    by_rank = [utilities[ranks.index(r)] for r in range(1, len(rows) + 1)]
+    assert by_rank == sorted(by_rank, reverse=True)
