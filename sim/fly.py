@@ -1,0 +1,190 @@
+"""Fly a planned trajectory in JSBSim, open loop, to a stop; or step it for a closed loop.
+
+:func:`fly_trajectory` flies one plan to the end. :class:`Flight` is the same
+thing in pieces for a closed loop: ``advance(seconds)`` returns the sensor
+samples taken meanwhile, ``flight.guidance.set_trajectory(new_plan)`` swaps the
+plan mid-flight, ``flight.result()`` summarises.
+
+Per physics step the loop only calls ``fdm.run()``; guidance, sensor tap and the
+airframe-contact check run at the guidance rate, and per-step watching happens
+only in the touchdown window (main wheels within a few feet of the ground, up to
+2 s after contact).
+
+Outcomes: ``landed`` (main gear touched first and no airframe point touched),
+``crashed`` (any STRUCTURE contact unit touched, before or after the wheels),
+``stopped`` (the simulation was stopped without a touchdown: timeout, or flown
+past the end of the runway without touching down).
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from planner.path import Trajectory
+from sim.guidance import FINAL_APPROACH, FLARE, GLIDE, STOPPED, AircraftSettings, Centreline, Guidance, settings_for
+from sim.sensors import SensorSample, SensorTap
+from sim.session import FPS_PER_KT, EngineOutSession, SessionConfig
+from sim.touchdown import Runway, Tolerance, Touchdown, TouchdownMonitor
+
+LANDED, CRASHED, STOPPED_OUTCOME = "landed", "crashed", "stopped"
+#: Columns of FlightResult.samples.
+SAMPLE_COLUMNS = ("t_s", "x_ft", "y_ft", "z_ft", "kcas", "bank_deg", "xte_ft")
+
+
+@dataclass(frozen=True, eq=False)
+class FlightResult:
+    """Summary of one flight. ``samples`` is (M, 7), columns :data:`SAMPLE_COLUMNS`.
+
+    Cross-track statistics cover the airborne path following (glide and final,
+    not flare or rollout). ``final_height_error_ft`` is height minus the plan's
+    z where the final mode began (NaN if it never did).
+    """
+
+    outcome: str
+    reason: str
+    touchdown: Touchdown | None
+    samples: np.ndarray
+    xte_rms_ft: float
+    xte_max_ft: float
+    final_height_error_ft: float
+    t_end_s: float
+    wall_s: float
+    sensor_samples: tuple[SensorSample, ...]
+
+    def within_tolerance(self, tolerance: Tolerance = Tolerance()) -> bool:
+        return self.outcome == LANDED and self.touchdown is not None and self.touchdown.within_tolerance(tolerance)
+
+
+class Flight:
+    """One guided flight (session + guidance + touchdown monitor + optional sensor tap)."""
+
+    def __init__(self, session_config: SessionConfig, trajectory: Trajectory, frame, runway: Runway, profile, *,
+                 settings: AircraftSettings | None = None, sensor_tap: SensorTap | None = None,
+                 sample_hz: float = 4.0, timeout_s: float | None = None) -> None:
+        if not isinstance(runway, Runway):
+            raise ValueError(f"runway must be a sim.touchdown.Runway, got {runway!r}")
+        if not (isinstance(sample_hz, (int, float)) and 0.1 <= sample_hz <= session_config.guidance_hz):
+            raise ValueError(f"sample_hz must be in [0.1, guidance_hz = {session_config.guidance_hz:g}], got {sample_hz!r}")
+        self.settings = settings if settings is not None else settings_for(session_config.model)
+        self.session = EngineOutSession(session_config, main_gear=self.settings.main_gear_units)
+        self.centreline = Centreline.from_runway(runway, frame)
+        self.guidance = Guidance(self.session, trajectory, frame, profile, self.settings, self.centreline)
+        self.monitor = TouchdownMonitor(self.session, runway, self.settings.main_gear_units)
+        self.runway = runway
+        self.tap = sensor_tap
+        if timeout_s is None:
+            length = float(np.sum(np.hypot(*np.diff(np.asarray(trajectory.points)[:, :2], axis=0).T)))
+            timeout_s = length / (0.5 * float(profile.best_glide_kt) * FPS_PER_KT) + 180.0
+        if not (isinstance(timeout_s, (int, float)) and timeout_s > 0):
+            raise ValueError(f"timeout_s must be a positive number of seconds, got {timeout_s!r}")
+        self.t_limit_s = self.session.t_s + float(timeout_s)
+        self._n = session_config.steps_per_guidance
+        self._decim = max(1, round(session_config.guidance_hz / sample_hz))
+        self._tick = 0
+        self._rows: list[tuple[float, ...]] = []
+        self._xte_sq = 0.0
+        self._xte_max = 0.0
+        self._xte_n = 0
+        self.outcome: str | None = None
+        self.reason = ""
+        self._wall = 0.0
+        self._lookahead_ft = 3.0 + 2.0 * self._n * session_config.dt_s * 25.0
+
+    @property
+    def done(self) -> bool:
+        return self.outcome is not None
+
+    def advance(self, duration_s: float = math.inf) -> list[SensorSample]:
+        """Fly up to ``duration_s`` more seconds (or to the end); returns the sensor samples taken."""
+        t_wall = time.perf_counter()
+        session, guidance, monitor, tap = self.session, self.guidance, self.monitor, self.tap
+        run = session.fdm.run
+        n = self._n
+        t_stop = min(session.t_s + duration_s, self.t_limit_s)
+        new: list[SensorSample] = []
+        path = guidance.path
+        while self.outcome is None:
+            t = session.t_s
+            if t >= t_stop - 1e-9:
+                if t >= self.t_limit_s - 1e-9:
+                    self._finish(timeout=True)
+                break
+            if monitor.in_window(self._lookahead_ft):
+                for _ in range(n):
+                    run()
+                    monitor.watch_step()
+            else:
+                for _ in range(n):
+                    run()
+            st = guidance.update()
+            monitor.check()
+            mode = st.mode
+            if mode == GLIDE or mode == FINAL_APPROACH:
+                e = st.cross_track_ft
+                self._xte_sq += e * e
+                self._xte_n += 1
+                if abs(e) > self._xte_max:
+                    self._xte_max = abs(e)
+            if self._tick % self._decim == 0:
+                self._rows.append((st.t_s, st.x_ft, st.y_ft, st.h_msl_ft, st.kcas, st.bank_deg, st.cross_track_ft))
+            self._tick += 1
+            if tap is not None:
+                sample = tap.poll(session)
+                if sample is not None:
+                    new.append(sample)
+            if monitor.airframe_contact:
+                self._finish()
+            elif mode == STOPPED:
+                self._finish()
+            elif not monitor.touched_down and path is guidance.path and guidance._k >= path.n_seg - 1 and (
+                    mode in (GLIDE, FINAL_APPROACH, FLARE)):
+                self._finish(overflew=True)
+            path = guidance.path
+        self._wall += time.perf_counter() - t_wall
+        return new
+
+    def _finish(self, timeout: bool = False, overflew: bool = False) -> None:
+        m = self.monitor
+        if m.airframe_contact:
+            self.outcome, self.reason = CRASHED, f"airframe contact, units {sorted(m._airframe)}"
+        elif m.touched_down:
+            self.outcome = LANDED
+            self.reason = "stopped on the ground" if self.guidance.mode == STOPPED else "timeout during rollout"
+        else:
+            self.outcome = STOPPED_OUTCOME
+            self.reason = "timeout without touchdown" if timeout else (
+                "flew past the runway end without touchdown" if overflew else "stopped")
+
+    def run(self) -> FlightResult:
+        """Fly to the end and summarise."""
+        self.advance()
+        return self.result()
+
+    def result(self) -> FlightResult:
+        """Summary so far (call after :meth:`run` or when :attr:`done`)."""
+        fh = self.guidance.final_height_error_ft
+        td = self.monitor.record(stopped=self.guidance.mode == STOPPED)
+        samples = np.array(self._rows, dtype=float).reshape(-1, len(SAMPLE_COLUMNS))
+        return FlightResult(
+            outcome=self.outcome or STOPPED_OUTCOME,
+            reason=self.reason or "in progress",
+            touchdown=td,
+            samples=samples,
+            xte_rms_ft=math.sqrt(self._xte_sq / self._xte_n) if self._xte_n else math.nan,
+            xte_max_ft=self._xte_max if self._xte_n else math.nan,
+            final_height_error_ft=math.nan if fh is None else float(fh),
+            t_end_s=self.session.t_s,
+            wall_s=self._wall,
+            sensor_samples=tuple(self.tap.samples) if self.tap is not None else (),
+        )
+
+
+def fly_trajectory(session_config: SessionConfig, trajectory: Trajectory, frame, runway: Runway, profile, *,
+                   settings: AircraftSettings | None = None, sensor_tap: SensorTap | None = None,
+                   sample_hz: float = 4.0, timeout_s: float | None = None) -> FlightResult:
+    """Fly ``trajectory`` from ``session_config`` to a stop on ``runway``; see :class:`Flight`."""
+    return Flight(session_config, trajectory, frame, runway, profile, settings=settings, sensor_tap=sensor_tap,
+                  sample_hz=sample_hz, timeout_s=timeout_s).run()

@@ -1,0 +1,357 @@
+"""Engine-out JSBSim session: start in a glide with the engines cut, then step.
+
+The session builds the executive (``aircraft.fdm.new_fdm``), writes the initial
+conditions (position, true heading, calibrated airspeed, a glide flight-path
+angle, clean configuration), runs ``run_ic``, steps once, cuts the engines (a
+cutoff written before the first ``run`` is lost, see docs/jsbsim-notes.md) and
+only then writes the steady wind and turbulence (initialisation resets wind).
+
+No trim is used: a trim "succeeds" with the engines cut by using throttle thrust
+and the aircraft departs afterwards. The aircraft starts at ``gamma_deg`` (about
+a 9:1 to 15:1 glide) and the autopilot's speed loop settles the glide.
+
+Contact units are read from the model: ``gear/num-units`` counts every contact
+point; JSBSim binds BOGEY units as ``gear/unit[i]/...`` and STRUCTURE units as
+``contact/unit[i]/...``. Main gear: the bogeys aft of the most forward one (the
+nose wheel) unless the caller names them.
+"""
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
+
+from aircraft.fdm import DEFAULT_DT_S, new_fdm
+
+KT_PER_FPS = 3600.0 / 6076.115_49
+FPS_PER_KT = 1.0 / KT_PER_FPS
+
+
+def _finite(name: str, value: float, lo: float = -math.inf, hi: float = math.inf, allowed: str = "") -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ValueError(f"{name} must be a number{' ' + allowed if allowed else ''}, got {value!r}")
+    value = float(value)
+    if not (math.isfinite(value) and lo <= value <= hi):
+        what = allowed or f"in [{lo:g}, {hi:g}]"
+        raise ValueError(f"{name} must be finite and {what}, got {value!r}")
+    return value
+
+
+@dataclass(frozen=True)
+class Engines:
+    """Which engines keep running: all cut (default) or one at a partial throttle."""
+
+    running_index: int | None = None
+    throttle_norm: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.running_index is not None and (
+            isinstance(self.running_index, bool) or not isinstance(self.running_index, int) or self.running_index < 0
+        ):
+            raise ValueError(f"engines.running_index must be None (all cut) or an engine index >= 0, got {self.running_index!r}")
+        _finite("engines.throttle_norm", self.throttle_norm, 0.0, 1.0, "in [0, 1]")
+
+    @classmethod
+    def all_cut(cls) -> "Engines":
+        return cls()
+
+    @classmethod
+    def one_running(cls, index: int, throttle_norm: float) -> "Engines":
+        return cls(index, throttle_norm)
+
+
+@dataclass(frozen=True)
+class Wind:
+    """Steady wind, NED components in ft/s (+north = air moving north)."""
+
+    north_fps: float = 0.0
+    east_fps: float = 0.0
+    down_fps: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("north_fps", "east_fps", "down_fps"):
+            _finite(f"wind.{name}", getattr(self, name), -300.0, 300.0)
+
+    @classmethod
+    def from_direction(cls, from_true_deg: float, speed_kt: float) -> "Wind":
+        """Wind blowing FROM ``from_true_deg`` (true, meteorological) at ``speed_kt``."""
+        _finite("wind from_true_deg", from_true_deg)
+        _finite("wind speed_kt", speed_kt, 0.0, 150.0)
+        to_rad = math.radians(from_true_deg + 180.0)
+        v = speed_kt * FPS_PER_KT
+        return cls(north_fps=v * math.cos(to_rad), east_fps=v * math.sin(to_rad))
+
+
+@dataclass(frozen=True)
+class Turbulence:
+    """Dryden (MIL-F-8785C) turbulence: ``turb-type`` 3 with the milspec inputs."""
+
+    windspeed_20ft_fps: float
+    severity: int = 3  # milspec probability-of-exceedance index 0..7 (3 ~ moderate)
+
+    def __post_init__(self) -> None:
+        _finite("turbulence.windspeed_20ft_fps", self.windspeed_20ft_fps, 0.0, 200.0)
+        if isinstance(self.severity, bool) or not isinstance(self.severity, int) or not 0 <= self.severity <= 7:
+            raise ValueError(f"turbulence.severity must be an integer in 0..7, got {self.severity!r}")
+
+
+@dataclass(frozen=True)
+class SessionConfig:
+    """Start of an engine-out glide. Heading true, altitude MSL, speed KCAS.
+
+    ``extra_properties`` are written (as given, any JSBSim property) before
+    ``run_ic`` and once more after the engines are cut: the hook for extra drag or
+    damage properties of a model. ``guidance_hz`` is the rate the autopilot runs
+    at; physics runs every ``dt_s``.
+    """
+
+    model: str
+    lat_deg: float
+    lon_deg: float
+    alt_ft: float
+    heading_deg: float
+    kcas: float
+    gamma_deg: float = -3.5
+    engines: Engines = Engines()
+    wind: Wind = Wind()
+    turbulence: Turbulence | None = None
+    terrain_elevation_ft: float = 0.0
+    dt_s: float = DEFAULT_DT_S
+    guidance_hz: float = 20.0
+    extra_properties: Mapping[str, float] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.model, str) or not self.model:
+            raise ValueError(f"model must be a JSBSim model name such as 'c172p' or 'A320G', got {self.model!r}")
+        _finite("lat_deg", self.lat_deg, -89.0, 89.0)
+        _finite("lon_deg", self.lon_deg, -180.0, 180.0)
+        _finite("terrain_elevation_ft", self.terrain_elevation_ft, -1500.0, 30000.0)
+        _finite("alt_ft", self.alt_ft, self.terrain_elevation_ft + 10.0, 60000.0,
+                f"in [terrain_elevation_ft + 10 = {self.terrain_elevation_ft + 10.0:g}, 60000] ft MSL")
+        _finite("heading_deg", self.heading_deg, 0.0, 360.0, "in [0, 360] deg true")
+        _finite("kcas", self.kcas, 20.0, 450.0, "in [20, 450] kt")
+        _finite("gamma_deg", self.gamma_deg, -30.0, 10.0)
+        _finite("dt_s", self.dt_s, 1.0 / 1000.0, 1.0 / 20.0, "in [1/1000, 1/20] s")
+        _finite("guidance_hz", self.guidance_hz, 1.0, 1.0 / self.dt_s, f"in [1, 1/dt_s = {1.0 / self.dt_s:g}] Hz")
+        if not isinstance(self.engines, Engines):
+            raise ValueError(f"engines must be an Engines value, got {self.engines!r}")
+        if not isinstance(self.wind, Wind):
+            raise ValueError(f"wind must be a Wind value, got {self.wind!r}")
+        if self.turbulence is not None and not isinstance(self.turbulence, Turbulence):
+            raise ValueError(f"turbulence must be None or a Turbulence value, got {self.turbulence!r}")
+        if not isinstance(self.extra_properties, Mapping):
+            raise ValueError(f"extra_properties must be a mapping property name -> number, got {self.extra_properties!r}")
+        for key, value in self.extra_properties.items():
+            if not isinstance(key, str) or not key:
+                raise ValueError(f"extra_properties keys must be JSBSim property names, got {key!r}")
+            _finite(f"extra_properties[{key!r}]", value)
+        object.__setattr__(self, "extra_properties", MappingProxyType(dict(self.extra_properties)))
+
+    @property
+    def steps_per_guidance(self) -> int:
+        """Physics steps per guidance update (at least 1)."""
+        return max(1, round(1.0 / (self.guidance_hz * self.dt_s)))
+
+
+@dataclass(frozen=True)
+class ContactUnits:
+    """Contact unit indices of a model (``gear/num-units`` numbering)."""
+
+    nose: tuple[int, ...]
+    main: tuple[int, ...]
+    structure: tuple[int, ...]
+
+    @property
+    def bogeys(self) -> tuple[int, ...]:
+        return tuple(sorted(self.nose + self.main))
+
+    def wow_property(self, i: int) -> str:
+        return f"{'contact' if i in self.structure else 'gear'}/unit[{i}]/WOW"
+
+    def agl_property(self, i: int) -> str:
+        return f"{'contact' if i in self.structure else 'gear'}/unit[{i}]/AGL-ft"
+
+
+def discover_contacts(fdm, main_gear: tuple[int, ...] | None = None) -> ContactUnits:
+    """Read the contact units from a loaded model (see module docstring)."""
+    pm = fdm.get_property_manager()
+    n = int(fdm["gear/num-units"])
+    bogeys: list[int] = []
+    structure: list[int] = []
+    for i in range(n):
+        if pm.hasNode(f"gear/unit[{i}]/WOW"):
+            bogeys.append(i)
+        elif pm.hasNode(f"contact/unit[{i}]/WOW"):
+            structure.append(i)
+    if not bogeys:
+        raise ValueError(f"model has no BOGEY contact units (gear/num-units = {n}); cannot land it")
+    if main_gear is not None:
+        bad = [i for i in main_gear if i not in bogeys]
+        if bad or not main_gear:
+            raise ValueError(f"main_gear must name bogey units among {bogeys}, got {main_gear!r}")
+        main = tuple(main_gear)
+        nose = tuple(i for i in bogeys if i not in main)
+    elif len(bogeys) >= 3:
+        x = {i: fdm[f"gear/unit[{i}]/x-position"] for i in bogeys}
+        front = min(bogeys, key=lambda i: x[i])
+        nose = (front,)
+        main = tuple(i for i in bogeys if i != front)
+    else:
+        nose, main = (), tuple(bogeys)
+    return ContactUnits(nose=nose, main=main, structure=tuple(structure))
+
+
+@dataclass(frozen=True)
+class SimState:
+    """Snapshot of the aircraft. Headings/tracks true in [0, 360), bank + right."""
+
+    t_s: float
+    lat_deg: float
+    lon_deg: float
+    h_msl_ft: float
+    h_agl_ft: float
+    pressure_alt_ft: float
+    kcas: float
+    ktas: float
+    gs_fps: float
+    heading_true_deg: float
+    track_true_deg: float
+    bank_deg: float
+    pitch_deg: float
+    sideslip_deg: float
+    vs_fps: float  # + up
+    gear_pos: float
+    flap_pos_deg: float
+    wow: tuple[bool, ...]  # every contact unit, gear/num-units order
+
+
+class EngineOutSession:
+    """A JSBSim executive started in an engine-out glide (see module docstring)."""
+
+    def __init__(self, config: SessionConfig, *, main_gear: tuple[int, ...] | None = None) -> None:
+        if not isinstance(config, SessionConfig):
+            raise ValueError(f"config must be a SessionConfig, got {config!r}")
+        self.config = config
+        fdm = new_fdm(config.model, config.dt_s)
+        self.fdm = fdm
+        self._pm = fdm.get_property_manager()
+        c = config
+        fdm["ic/terrain-elevation-ft"] = c.terrain_elevation_ft
+        fdm["ic/lat-geod-deg"] = c.lat_deg
+        fdm["ic/long-gc-deg"] = c.lon_deg
+        fdm["ic/h-sl-ft"] = c.alt_ft
+        fdm["ic/psi-true-deg"] = c.heading_deg
+        fdm["ic/vc-kts"] = c.kcas
+        fdm["ic/gamma-deg"] = c.gamma_deg
+        fdm["ic/phi-deg"] = 0.0
+        for cmd, pos in (("gear/gear-cmd-norm", "gear/gear-pos-norm"),
+                         ("fcs/flap-cmd-norm", "fcs/flap-pos-deg"),
+                         ("fcs/speedbrake-cmd-norm", "fcs/speedbrake-pos-norm")):
+            fdm[cmd] = 0.0
+            fdm[pos] = 0.0
+        for name, value in c.extra_properties.items():
+            fdm[name] = value
+        if not fdm.run_ic():
+            raise RuntimeError("JSBSim run_ic failed")
+        fdm.run()
+        self._set_engines(c.engines)
+        for name, value in c.extra_properties.items():
+            fdm[name] = value
+        fdm["atmosphere/wind-north-fps"] = c.wind.north_fps
+        fdm["atmosphere/wind-east-fps"] = c.wind.east_fps
+        fdm["atmosphere/wind-down-fps"] = c.wind.down_fps
+        if c.turbulence is not None:
+            fdm["atmosphere/turb-type"] = 3
+            fdm["atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps"] = c.turbulence.windspeed_20ft_fps
+            fdm["atmosphere/turbulence/milspec/severity"] = c.turbulence.severity
+        self.contacts = discover_contacts(fdm, main_gear)
+        self.num_engines = self._count_engines()
+        self._wow_nodes = [self.node(self.contacts.wow_property(i)) for i in range(self._num_units())]
+        self._time = self.node("simulation/sim-time-sec")
+        self._run = fdm.run
+
+    # -- edges -----------------------------------------------------------------
+    def node(self, name: str):
+        """Cached JSBSim property node (``get_double_value`` / ``set_double_value``)."""
+        node = self._pm.get_node(name, False)
+        if node is None:
+            raise ValueError(f"no JSBSim property named {name!r} in model {self.config.model!r}")
+        return node
+
+    def has_property(self, name: str) -> bool:
+        return bool(self._pm.hasNode(name))
+
+    def _num_units(self) -> int:
+        return int(self.fdm["gear/num-units"])
+
+    def _count_engines(self) -> int:
+        n = 0
+        while self._pm.hasNode(f"propulsion/engine[{n}]/thrust-lbs"):
+            n += 1
+        return n
+
+    def _set_engines(self, engines: Engines) -> None:
+        fdm = self.fdm
+        n = self._count_engines()
+        if engines.running_index is not None and engines.running_index >= n:
+            raise ValueError(f"engines.running_index must be < {n} (engines of {self.config.model!r}), "
+                             f"got {engines.running_index}")
+        has_cutoff = self._pm.hasNode("propulsion/cutoff_cmd")
+        for i in range(n):
+            fdm[f"fcs/throttle-cmd-norm[{i}]"] = 0.0
+            fdm["propulsion/active_engine"] = i
+            if i == engines.running_index:
+                fdm["propulsion/set-running"] = i
+                if self._pm.hasNode(f"fcs/mixture-cmd-norm[{i}]"):
+                    fdm[f"fcs/mixture-cmd-norm[{i}]"] = 1.0
+                if self._pm.hasNode("propulsion/magneto_cmd"):
+                    fdm["propulsion/magneto_cmd"] = 3
+                fdm[f"fcs/throttle-cmd-norm[{i}]"] = engines.throttle_norm
+                continue
+            if has_cutoff:
+                fdm["propulsion/cutoff_cmd"] = 1
+            if self._pm.hasNode("propulsion/magneto_cmd"):
+                fdm["propulsion/magneto_cmd"] = 0
+            if self._pm.hasNode(f"fcs/mixture-cmd-norm[{i}]"):
+                fdm[f"fcs/mixture-cmd-norm[{i}]"] = 0.0
+            if self._pm.hasNode("propulsion/starter_cmd"):
+                fdm["propulsion/starter_cmd"] = 0
+        fdm["propulsion/active_engine"] = -1 if engines.running_index is None else engines.running_index
+
+    # -- stepping ----------------------------------------------------------------
+    @property
+    def t_s(self) -> float:
+        return self._time.get_double_value()
+
+    def step(self, n: int = 1) -> None:
+        """Advance ``n`` physics steps."""
+        run = self._run
+        for _ in range(n):
+            run()
+
+    def wow(self) -> tuple[bool, ...]:
+        return tuple(node.get_double_value() > 0.5 for node in self._wow_nodes)
+
+    def state(self) -> SimState:
+        f = self.fdm
+        return SimState(
+            t_s=self.t_s,
+            lat_deg=f["position/lat-geod-deg"],
+            lon_deg=f["position/long-gc-deg"],
+            h_msl_ft=f["position/h-sl-ft"],
+            h_agl_ft=f["position/h-agl-ft"],
+            pressure_alt_ft=f["atmosphere/pressure-altitude"],
+            kcas=f["velocities/vc-kts"],
+            ktas=f["velocities/vtrue-kts"],
+            gs_fps=f["velocities/vg-fps"],
+            heading_true_deg=f["attitude/psi-deg"] % 360.0,
+            track_true_deg=math.degrees(f["flight-path/psi-gt-rad"]) % 360.0,
+            bank_deg=f["attitude/phi-deg"],
+            pitch_deg=f["attitude/theta-deg"],
+            sideslip_deg=f["aero/beta-deg"],
+            vs_fps=-f["velocities/v-down-fps"],
+            gear_pos=f["gear/gear-pos-norm"],
+            flap_pos_deg=f["fcs/flap-pos-deg"],
+            wow=self.wow(),
+        )
