@@ -41,7 +41,7 @@ value is reported as ``FILE: section.key: what was wrong (what is allowed)``.
     banks_deg = [20, 30, 45]
     refine = true
     replan_period_s = 1.0
-    switch_margin = 0.05               # keep the current plan while within this utility of the best
+    switch_margin = 0.1                # keep the current plan while within this utility of the best
     [estimator]
     eta_s = 4.0
     omega_s = 10.0
@@ -117,7 +117,7 @@ class Scenario:
     banks_deg: tuple[float, ...] = (20.0, 30.0, 45.0)
     refine: bool = True
     replan_period_s: float = 1.0
-    switch_margin: float = 0.05
+    switch_margin: float = 0.1
     eta_s: float = 4.0
     omega_s: float = 10.0
     sigma: float = 5.0
@@ -248,7 +248,7 @@ def parse_scenario(data: dict[str, Any], source: str = "<scenario>", base_dir: P
             fields["banks_deg"] = tuple(_num("planning.banks_deg", b, 0.0, 60.0, lo_open=True) for b in banks)
         fields["refine"] = _bool("planning.refine", pl.get("refine", True))
         fields["replan_period_s"] = _num("planning.replan_period_s", pl.get("replan_period_s", 1.0), 0.05, 60.0)
-        fields["switch_margin"] = _num("planning.switch_margin", pl.get("switch_margin", 0.05), 0.0, 1.0)
+        fields["switch_margin"] = _num("planning.switch_margin", pl.get("switch_margin", 0.1), 0.0, 1.0)
         est = data.get("estimator", {})
         fields["eta_s"] = _num("estimator.eta_s", est.get("eta_s", 4.0), 0.0, 120.0, lo_open=True)
         fields["omega_s"] = _num("estimator.omega_s", est.get("omega_s", 10.0), 0.0, 600.0, lo_open=True)

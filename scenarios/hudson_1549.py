@@ -1,0 +1,77 @@
+"""US Airways 1549 (15 Jan 2009): both engines lost at 2,800 ft over the Bronx.
+
+Starts the project's A320-class model from the flight-recorder state at
+``--start-s`` seconds after the bird strike (scenarios/fdr-1549.csv; headings
+there are magnetic, variation 13.25 W), with LaGuardia and Teterboro as
+candidates, prior g0 17.25, dirty 9:1, banks 20/30/45, and flies the closed
+DDDAS loop to the end. Writes OUT_DIR/hudson_1549.rrd and .json.
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from sim.cli import run_and_write, screen  # noqa: E402
+from sim.scenario import ScenarioError, parse_scenario  # noqa: E402
+
+FDR = Path(__file__).with_name("fdr-1549.csv")
+VARIATION_DEG = -13.25  # west negative
+
+
+def fdr_rows() -> list[dict[str, float]]:
+    with open(FDR, newline="") as f:
+        return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+
+
+def scenario_data(start_s: float, residual_throttle: float | None, refine: bool, seed: int) -> dict:
+    rows = fdr_rows()
+    times = [r["t_s"] for r in rows]
+    if start_s not in times:
+        raise ScenarioError(f"--start-s must be one of the recorder times {', '.join(f'{t:g}' for t in times)}, "
+                            f"got {start_s:g}")
+    r = rows[times.index(start_s)]
+    data = {
+        "name": "hudson_1549" + ("" if refine else "_static"),
+        "aircraft": "a320",
+        "description": f"US Airways 1549 from the FDR state at t+{start_s:g} s",
+        "start": {"lat_deg": r["lat_deg"], "lon_deg": r["lon_deg"], "alt_ft": r["true_alt_ft"],
+                  "magnetic_heading_deg": r["magnetic_heading_deg"], "magnetic_variation_deg": VARIATION_DEG,
+                  "kcas": r["airspeed_kt"]},
+        "sensors": {"noise": True, "seed": seed},
+        "sites": {"airports": ["KLGA", "KTEB"]},
+        "planning": {"g0_prior": 17.25, "dirty_g": 9.0, "banks_deg": [20, 30, 45], "refine": refine},
+    }
+    if residual_throttle is not None:
+        data["engines"] = {"running_index": 0, "throttle": residual_throttle}
+    return data
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="scenarios/hudson_1549.py", description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--start-s", type=float, default=4.0, help="recorder time to start from, s after 'birds' (default 4)")
+    p.add_argument("--residual-throttle", type=float, default=None, metavar="T",
+                   help="leave the left engine running at throttle T in [0, 1] (1549's kept N1 about 35 %%)")
+    p.add_argument("--no-refine", action="store_true", help="fly the static prior g0 = 17.25 (no refinement)")
+    p.add_argument("--seed", type=int, default=1549, help="sensor-noise seed (default 1549)")
+    p.add_argument("--out-dir", type=Path, default=Path("out"), help="output folder (default out)")
+    p.add_argument("--force", action="store_true", help="overwrite existing outputs")
+    p.add_argument("--quiet", action="store_true", help="no progress lines")
+    args = p.parse_args(argv)
+    try:
+        scenario = parse_scenario(scenario_data(args.start_s, args.residual_throttle, not args.no_refine, args.seed),
+                                  source="hudson_1549")
+        summary = run_and_write(scenario, args.out_dir, args.force, quiet=args.quiet)
+    except (ScenarioError, ValueError, FileExistsError) as exc:
+        print(f"hudson_1549: error: {exc}", file=sys.stderr)
+        return 2
+    print(screen(summary))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,120 @@
+"""``python -m sim``: run scenarios closed loop, or compare with and without refinement."""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from sim.scenario import Scenario, ScenarioError, load_scenario
+
+PROG = "python -m sim"
+
+
+def _print(msg: str) -> None:
+    print(msg, file=sys.stderr, flush=True)
+
+
+def outputs(out_dir: Path, name: str, force: bool) -> tuple[Path, Path]:
+    """``NAME.rrd`` and ``NAME.json`` in ``out_dir``; refuses to overwrite unless ``force``."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    rrd, summary = out_dir / f"{name}.rrd", out_dir / f"{name}.json"
+    for path in (rrd, summary):
+        if path.exists() and not force:
+            raise ScenarioError(f"{path} exists; pass --force to overwrite it or choose another --out-dir")
+    return rrd, summary
+
+
+def run_and_write(scenario: Scenario, out_dir: Path, force: bool, *, quiet: bool = False) -> dict:
+    from sim.loop import run_scenario
+    from sim.truth import true_g0
+
+    rrd, summary_path = outputs(out_dir, scenario.name, force)
+    if rrd.exists():
+        rrd.unlink()
+    progress = None if quiet else _print
+    if not quiet:
+        _print(f"{scenario.name}: flying {scenario.aircraft} from {scenario.alt_ft:.0f} ft, "
+               f"refinement {'on' if scenario.refine else 'off'}, sites {', '.join(scenario.airports) or '-'}")
+    summary = run_scenario(scenario, rrd_path=rrd, overwrite=True, progress=progress)
+    summary["g0_truth"] = true_g0(scenario)
+    summary["recording"] = str(rrd)
+    summary_path.write_text(json.dumps(summary, indent=2) + "\n")
+    summary["summary_file"] = str(summary_path)
+    return summary
+
+
+def screen(summary: dict) -> str:
+    td = summary.get("touchdown") or {}
+    lines = [
+        f"scenario   {summary['scenario']}  (refinement {'on' if summary['refine'] else 'off'})",
+        f"outcome    {summary['outcome']}  ({summary['reason']})",
+        f"site       {summary['airport']} {summary['runway']} at {summary['bank_deg']:g} deg bank",
+    ]
+    if td:
+        lines.append(f"touchdown  along {td['along_ft']:.0f} ft, cross {td['cross_ft']:+.1f} ft, "
+                     f"sink {td['sink_fps']:.1f} ft/s, {td['airspeed_kt']:.0f} KCAS"
+                     f"  -> {'within' if summary['within_tolerance'] else 'OUTSIDE'} tolerance")
+    est = summary["g0_estimates"]
+    truth = summary.get("g0_truth")
+    lines.append(f"g0         prior {summary['g0_prior']:.2f}, final {summary['g0_final']:.2f}, "
+                 f"truth {truth:.2f}" if truth else
+                 f"g0         prior {summary['g0_prior']:.2f}, final {summary['g0_final']:.2f}")
+    if est:
+        lines.append(f"estimates  {len(est)} accepted, first at t = {est[0][0]:.0f} s ({est[0][1]:.2f})")
+    if summary.get("first_no_reachable_s") is not None:
+        lines.append(f"warning    no site reachable from t = {summary['first_no_reachable_s']:.0f} s")
+    lines.append(f"replans    {summary['replans']}, plan switches {summary['plan_switches']}; cross-track rms "
+                 f"{summary['cross_track_rms_ft']:.1f} ft, max {summary['cross_track_max_ft']:.1f} ft")
+    lines.append(f"time       {summary['sim_time_s']:.0f} s simulated in {summary['wall_time_s']:.1f} s wall "
+                 f"({summary['sim_time_s'] / max(summary['wall_time_s'], 1e-9):.0f}x real time)")
+    if "recording" in summary:
+        lines.append(f"files      {summary['recording']} (open: rerun {summary['recording']}), {summary['summary_file']}")
+    return "\n".join(lines)
+
+
+def compare_line(a: dict, b: dict) -> str:
+    def one(s: dict) -> str:
+        td = s.get("touchdown") or {}
+        where = f"{s['airport']} {s['runway']}"
+        extra = f", along {td['along_ft']:.0f} ft cross {td['cross_ft']:+.0f} ft" if td else ""
+        warn = (f", no site reachable from t = {s['first_no_reachable_s']:.0f} s"
+                if s.get("first_no_reachable_s") is not None else "")
+        return f"{s['outcome']} ({where}{extra}{warn})"
+
+    return f"  static prior g0 {a['g0_prior']:.2f}: {one(a)}\n  refined g0 {b['g0_final']:.2f}: {one(b)}"
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(
+        prog=PROG,
+        description="Closed-loop DDDAS glide simulation in JSBSim: estimate g0 from sensors, replan every "
+                    "cycle, fly the top-ranked trajectory to touchdown. Writes NAME.rrd (rerun) and NAME.json.")
+    sub = parser.add_subparsers(dest="command", required=True)
+    for name, text in (("run", "fly one scenario"), ("compare", "fly a scenario with and without refinement")):
+        p = sub.add_parser(name, help=text, description=text)
+        p.add_argument("scenario", type=Path, help="scenario TOML file (see sim/scenario.py for the fields)")
+        p.add_argument("--out-dir", type=Path, default=Path("out"), help="where NAME.rrd and NAME.json go (default out)")
+        p.add_argument("--force", action="store_true", help="overwrite existing outputs")
+        p.add_argument("--quiet", action="store_true", help="no progress lines")
+        if name == "run":
+            p.add_argument("--no-refine", action="store_true", help="fly the static prior g0 (no estimator updates)")
+    args = parser.parse_args(argv)
+    try:
+        scenario = load_scenario(args.scenario)
+        if args.command == "run":
+            if args.no_refine:
+                scenario = scenario.with_changes(refine=False, name=f"{scenario.name}_static")
+            summary = run_and_write(scenario, args.out_dir, args.force, quiet=args.quiet)
+            print(screen(summary))
+        else:
+            static = run_and_write(scenario.with_changes(refine=False, name=f"{scenario.name}_static"),
+                                   args.out_dir, args.force, quiet=args.quiet)
+            refined = run_and_write(scenario.with_changes(refine=True, name=f"{scenario.name}_refined"),
+                                    args.out_dir, args.force, quiet=args.quiet)
+            print(f"{scenario.name}: with and without refinement")
+            print(compare_line(static, refined))
+    except (ScenarioError, ValueError, FileExistsError) as exc:
+        print(f"{PROG}: error: {exc}", file=sys.stderr)
+        return 2
+    return 0
