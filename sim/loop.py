@@ -26,7 +26,7 @@ from planner.geo import LocalFrame
 from planner.path import Pose
 from planner.plan import Candidate, PlanSet, plan_from_pose, site_pose
 from planner.runways import LandingSite, airport_runways, find_runway, load_sites
-from refinement import AltitudeAirspeedFilter, EstimatorParams, GlideRatioEstimator
+from refinement import AltitudeAirspeedFilter, EstimatorParams, FilterParams, GlideRatioEstimator
 from sim.atmosphere import planning_tas_kt
 from sim.fly import CRASHED, LANDED, Flight
 from sim.guidance import GLIDE, Centreline
@@ -45,6 +45,9 @@ EXTRA_DRAG_PROPERTY = "aero/extra-drag-cd"
 #: more than STEADY_BANK_DEG since the previous sample, restarts its window.
 STEADY_SPEED_KT = 4.0
 STEADY_BANK_DEG = 3.0
+#: Sensor smoothing for the estimator: a steady-glide tuning (vertical-acceleration
+#: noise 0.15 ft/s^2). Manoeuvres restart the estimator window anyway (see above).
+SENSOR_FILTER = FilterParams(alt_accel_sd_ft_s2=0.15)
 #: A better plan must win this many replans in a row before it replaces the current one.
 SWITCH_PERSISTENCE = 3
 #: With nothing reachable, stay with the current site while its deficit is this close to the smallest.
@@ -128,7 +131,7 @@ class ClosedLoop:
         self.estimator = GlideRatioEstimator(EstimatorParams(eta_s=scenario.eta_s, omega_s=scenario.omega_s,
                                                              sigma=scenario.sigma,
                                                              sample_period_s=1.0 / scenario.sensors.rate_hz))
-        self.filter = AltitudeAirspeedFilter() if scenario.filter else None
+        self.filter = AltitudeAirspeedFilter(SENSOR_FILTER) if scenario.filter else None
         sen = scenario.sensors
         noise = (NoiseModel(sen.seed, sen.airspeed_sd_kt, sen.alt_sd_ft, sen.alt_quantum_ft, sen.dropout_prob)
                  if sen.noise else None)

@@ -11,6 +11,7 @@ from aircraft.calibrate import measure_glide
 from aircraft.fdm import new_fdm
 from aircraft.jsbsim_util import GlideController, start_glide
 from refinement import AltitudeAirspeedFilter, EstimatorParams, GlideRatioEstimator
+from sim.loop import SENSOR_FILTER
 from sim.sensors import NoiseModel, SensorSample, apply_noise
 
 NOISE = dict(airspeed_sd_kt=1.5, alt_sd_ft=8.0, alt_quantum_ft=20.0, dropout_prob=0.02)
@@ -40,7 +41,7 @@ def glide_stream(model, kcas, extra_cd, h_ft, seconds=20, before_s=10, seed=11):
 
 def estimate_at_20_s(model, kcas, extra_cd, h_ft, seed):
     est = GlideRatioEstimator(EstimatorParams())
-    filt = AltitudeAirspeedFilter()
+    filt = AltitudeAirspeedFilter(SENSOR_FILTER)  # the closed loop's tuning
     last = None
     for s in glide_stream(model, kcas, extra_cd, h_ft, seed=seed):
         tas, alt = filt.update(s.tas_kt, s.pressure_alt_ft)  # the sensor filter runs all along
@@ -64,7 +65,7 @@ def test_estimate_within_3_percent_after_20_s(model, kcas, extra_cd, h_ft):
         assert max(errors) < 0.03, [round(e * 100, 1) for e in errors]
     else:
         # c172p sinks ~12 ft/s: 48 ft over eta = 4 s against 8 ft noise and 20 ft
-        # quantisation; single seeds reach ~6 %, the median stays within 3 %.
-        assert float(np.median(errors)) < 0.03 and max(errors) < 0.07, [round(e * 100, 1) for e in errors]
+        # quantisation; single seeds reach ~5 %, the median stays within 3 %.
+        assert float(np.median(errors)) < 0.03 and max(errors) < 0.06, [round(e * 100, 1) for e in errors]
     if extra_cd:
         assert truth < 0.85 * 17.25  # the damaged aircraft really is well below the prior
