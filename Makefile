@@ -26,6 +26,7 @@ run: $(STAMP)
 # Benchmark figures (medians, ratios measured side by side in one run).
 bench: $(STAMP)
 	$(BIN)/python -m planner.bench
+	$(BIN)/python -m sim.bench
 
 clean:
 	rm -rf $(VENV) *.egg-info .pytest_cache .hypothesis $(OUT)

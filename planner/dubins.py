@@ -122,8 +122,8 @@ def _ccc(c0, c1, th0, th1, r, outer):
     return out
 
 
-def candidates(start, goal, radius_ft: float) -> list[DubinsPath]:
-    """Every feasible Dubins path between two poses (all words, all branches)."""
+def _word_lengths(start, goal, radius_ft: float) -> list[tuple[str, tuple[float, float, float]]]:
+    """``(word, segment lengths)`` of every feasible path (all words, all branches)."""
     if not (math.isfinite(radius_ft) and radius_ft > 0.0):
         raise ValueError(f"turn radius must be finite and > 0 ft, got {radius_ft!r}")
     x0, y0, h0 = start
@@ -142,13 +142,20 @@ def candidates(start, goal, radius_ft: float) -> list[DubinsPath]:
             found.append((word, lens))
     found += [("LRL", lens) for lens in _ccc(l0, l1, th0, th1, r, "L")]
     found += [("RLR", lens) for lens in _ccc(r0, r1, th0, th1, r, "R")]
-    start_t = (float(x0), float(y0), float(h0))
-    return [DubinsPath(w, tuple(map(float, lens)), r, start_t) for w, lens in found]
+    return found
+
+
+def candidates(start, goal, radius_ft: float) -> list[DubinsPath]:
+    """Every feasible Dubins path between two poses (all words, all branches)."""
+    start_t = (float(start[0]), float(start[1]), float(start[2]))
+    return [DubinsPath(w, tuple(map(float, lens)), radius_ft, start_t)
+            for w, lens in _word_lengths(start, goal, radius_ft)]
 
 
 def shortest(start, goal, radius_ft: float) -> DubinsPath:
     """The shortest Dubins path from ``start`` to ``goal`` (x_ft, y_ft, heading_deg)."""
-    return min(candidates(start, goal, radius_ft), key=lambda p: p.length_ft)
+    word, lens = min(_word_lengths(start, goal, radius_ft), key=lambda wl: wl[1][0] + wl[1][1] + wl[1][2])
+    return DubinsPath(word, tuple(map(float, lens)), radius_ft, (float(start[0]), float(start[1]), float(start[2])))
 
 
 def advance(x: float, y: float, th: float, letter: str, s: float, r: float):

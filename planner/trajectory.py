@@ -150,7 +150,7 @@ def _solve_extension(solve, left0_ft, path0, spiral_ft, first_guess_ft):
     if abs(left - spiral_ft) <= EXACT_TOLERANCE_FT / 2:
         return e_ft, path, left - spiral_ft
     best = min([(0.0, path0, left0_ft), (e_ft, path, left - spiral_ft)], key=lambda c: _preference(c[2]))
-    grid = np.linspace(0.0, hi, 129)
+    grid = np.linspace(0.0, hi, 33)
     values = [residual(e) for e in grid]
     for a, b, fa, fb in zip(grid[:-1], grid[1:], values[:-1], values[1:]):
         if fa > 0.0 >= fb:
