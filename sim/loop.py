@@ -276,6 +276,8 @@ class ClosedLoop:
                 self._event(self.flight.session.t_s, "config",
                             f"final approach to {self.current.site.label}: gear down, flaps; plan frozen")
             return
+        if not self.scenario.replan:
+            return
         st = self.flight.session.state()
         x, y, _ = self.frame.to_local(st.lat_deg, st.lon_deg, st.h_msl_ft)
         start = Pose(x, y, st.h_msl_ft, self.frame.true_to_grid_deg(st.lat_deg, st.lon_deg, st.heading_true_deg))

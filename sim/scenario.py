@@ -40,6 +40,7 @@ value is reported as ``FILE: section.key: what was wrong (what is allowed)``.
     dirty_g = 9.0
     banks_deg = [20, 30, 45]
     refine = true
+    replan = true                      # false: plan once at the start and fly it (open loop)
     replan_period_s = 1.0
     switch_margin = 0.1                # keep the current plan while within this utility of the best
     [estimator]
@@ -74,7 +75,7 @@ _SECTIONS: dict[str, set[str]] = {
     "turbulence": {"windspeed_20ft_fps", "severity"},
     "sensors": {"rate_hz", "noise", "seed", "airspeed_sd_kt", "alt_sd_ft", "alt_quantum_ft", "dropout_prob"},
     "sites": {"airports", "runways", "file"},
-    "planning": {"g0_prior", "dirty_g", "banks_deg", "refine", "replan_period_s", "switch_margin"},
+    "planning": {"g0_prior", "dirty_g", "banks_deg", "refine", "replan", "replan_period_s", "switch_margin"},
     "estimator": {"eta_s", "omega_s", "sigma", "filter"},
     "run": {"max_time_s"},
 }
@@ -116,6 +117,7 @@ class Scenario:
     dirty_g: float | None = None
     banks_deg: tuple[float, ...] = (20.0, 30.0, 45.0)
     refine: bool = True
+    replan: bool = True
     replan_period_s: float = 1.0
     switch_margin: float = 0.1
     eta_s: float = 4.0
@@ -247,6 +249,7 @@ def parse_scenario(data: dict[str, Any], source: str = "<scenario>", base_dir: P
                 raise ScenarioError(f"planning.banks_deg: expected a non-empty list of angles in (0, 60], got {banks!r}")
             fields["banks_deg"] = tuple(_num("planning.banks_deg", b, 0.0, 60.0, lo_open=True) for b in banks)
         fields["refine"] = _bool("planning.refine", pl.get("refine", True))
+        fields["replan"] = _bool("planning.replan", pl.get("replan", True))
         fields["replan_period_s"] = _num("planning.replan_period_s", pl.get("replan_period_s", 1.0), 0.05, 60.0)
         fields["switch_margin"] = _num("planning.switch_margin", pl.get("switch_margin", 0.1), 0.0, 1.0)
         est = data.get("estimator", {})

@@ -1,0 +1,68 @@
+"""The paper's hypothetical LaGuardia starts: 40.86500 N, 73.88000 W, heading
+12.9 deg, 4000 to 10000 ft, one KLGA runway. Plans once with the A320G model's
+own measured g0 (JSBSim, still air, best-glide speed) and flies it open loop.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from sim.scenario import ScenarioError, parse_scenario  # noqa: E402
+
+ALTITUDES_FT = (4000, 6000, 8000, 10000)
+RUNWAYS = ("4", "13", "31")
+
+
+def scenario_for(alt_ft: int, runway: str, g0: float | None = None):
+    data = {
+        "name": f"lga_hypothetical_{alt_ft}_{runway}",
+        "aircraft": "a320",
+        "start": {"lat_deg": 40.865, "lon_deg": -73.88, "alt_ft": alt_ft, "heading_deg": 12.9, "kcas": 215},
+        "sensors": {"noise": False},
+        "sites": {"airports": ["KLGA"], "runways": [f"KLGA {int(runway):02d}"]},
+        "planning": {"refine": False, "replan": False, "dirty_g": 9.0, "banks_deg": [20, 30, 45]},
+    }
+    scenario = parse_scenario(data, source="lga_hypothetical")
+    if g0 is None:
+        from sim.truth import true_g0
+
+        g0 = true_g0(scenario)
+    return scenario.with_changes(g0_prior=g0)
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="scenarios/lga_hypothetical.py", description=__doc__)
+    p.add_argument("--alt-ft", type=int, choices=ALTITUDES_FT, required=True, help="start altitude, ft MSL")
+    p.add_argument("--runway", choices=RUNWAYS, required=True, help="KLGA runway")
+    p.add_argument("--summary", type=Path, help="write the outcome, touchdown record and tracking figures (JSON)")
+    p.add_argument("--rrd", type=Path, help="write the rerun recording")
+    p.add_argument("--force", action="store_true", help="overwrite --summary / --rrd files")
+    args = p.parse_args(argv)
+    for path in (args.summary, args.rrd):
+        if path is not None and path.exists() and not args.force:
+            print(f"lga_hypothetical: error: {path} exists; pass --force to overwrite it", file=sys.stderr)
+            return 2
+    try:
+        from sim.cli import screen
+        from sim.loop import run_scenario
+
+        scenario = scenario_for(args.alt_ft, args.runway)
+        if args.rrd is not None and args.rrd.exists():
+            args.rrd.unlink()
+        summary = run_scenario(scenario, rrd_path=args.rrd, overwrite=True)
+        summary["g0_truth"] = scenario.g0_prior
+    except (ScenarioError, ValueError) as exc:
+        print(f"lga_hypothetical: error: {exc}", file=sys.stderr)
+        return 2
+    if args.summary is not None:
+        args.summary.write_text(json.dumps(summary, indent=2) + "\n")
+    print(screen(summary))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
