@@ -69,10 +69,11 @@ class Flight:
         if not (isinstance(sample_hz, (int, float)) and 0.1 <= sample_hz <= session_config.guidance_hz):
             raise ValueError(f"sample_hz must be in [0.1, guidance_hz = {session_config.guidance_hz:g}], got {sample_hz!r}")
         self.settings = settings if settings is not None else settings_for(session_config.model)
-        self.session = EngineOutSession(session_config, main_gear=self.settings.main_gear_units)
+        st = self.settings
+        self.session = EngineOutSession(session_config, main_gear=st.main_gear_units, nose_gear=st.nose_gear_units)
         self.centreline = Centreline.from_runway(runway, frame)
         self.guidance = Guidance(self.session, trajectory, frame, profile, self.settings, self.centreline)
-        self.monitor = TouchdownMonitor(self.session, runway, self.settings.main_gear_units)
+        self.monitor = TouchdownMonitor(self.session, runway)
         self.runway = runway
         self.tap = sensor_tap
         if timeout_s is None:

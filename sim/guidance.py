@@ -22,38 +22,52 @@ Longitudinal
     turn's pitch rate) under a speed-on-pitch outer loop (PID on KCAS):
     best-glide KCAS clean, approach KCAS dirty.
 Final (kind FINAL)
-    At its start: gear down, full flaps, approach speed. Energy: height vs the
-    plan's z at the current along-track point sets a drag demand ``D`` (0 clean,
-    1 gear + full flaps, up to 2 = + forward slip and speedbrake); low -> flaps
-    come (back) up and speed goes back toward best glide, high -> slip and
-    speedbrake. Flaps and gear freeze below ``config_freeze_agl_ft``; the slip is
-    taken out below ``slip_off_agl_ft``.
+    At its start: gear down, full flaps, approach speed (slewed at
+    ``speed_ramp_kt_s``). Energy: the total-energy height error (height minus the
+    plan's z at the current along-track point, plus the speed above the
+    commanded one as height, ``(V^2 - V_cmd^2) / 2g``) sets a drag demand ``D``
+    (0 clean, 1 gear + full flaps, up to 2 = + forward slip and speedbrake),
+    slewed at ``drag_rate_per_s``; low -> flaps come (back) up and speed goes
+    back toward best glide, high -> slip and/or speedbrake. Flaps and
+    retractable gear freeze below ``config_freeze_agl_ft``; the slip is taken out
+    below ``slip_off_agl_ft``. A plan without a FINAL leg keeps the aircraft
+    clean (gear down at ``clean_final_gear_agl_ft``).
 Flare
-    From a main-wheel height of ``max(flare_min_ft, flare_tau_s * sink)``
-    (``gear/unit[i]/AGL-ft`` of the main gear), vertical speed follows
-    ``-(h_wheel / tau + touchdown_sink_fps)`` through pitch; the rudder aligns the
-    nose with the runway (de-crab) and bank is limited to ``min_bank_limit_deg``.
+    From a main-wheel height of ``max(flare_min_ft, min(flare_tau_s * sink,
+    flare_max_ft))`` (``gear/unit[i]/AGL-ft`` of the main gear), vertical speed
+    follows ``-(h_wheel / tau + touchdown_sink_fps)``: pitch = entry pitch +
+    ``flare_ff`` x (path-angle change asked) + PI on the vertical-speed error -
+    damping on vertical acceleration, never below the entry pitch (a balloon is
+    held, not dived out of), at most ``max_touchdown_pitch_deg``; below
+    ``hold_off_ft`` a pitch floor creeps up toward ``touchdown_pitch_deg``. The
+    rudder aligns the nose with the runway (de-crab), bank limited to
+    ``min_bank_limit_deg`` (half of it near the ground).
 Rollout
-    At the first main-wheel contact: nose lowered, speedbrake (ground spoilers)
-    out, brakes after nose-wheel contact, nose-wheel steering and rudder on the
-    centreline (heading error plus ``atan(cross / L_ground)``), stop at
-    ``stop_speed_fps``.
+    At the first main-wheel contact: nose lowered over 2 s (touchdown attitude
+    held after a bounce), speedbrake (ground spoilers) out, brakes
+    ``brake_delay_s`` after nose-wheel contact (tapered below
+    ``brake_taper_fps``), nose-wheel steering and rudder on the centreline
+    (heading error plus ``atan(cross / L_ground)``, yaw-rate damped), wings level;
+    stopped below ``stop_speed_fps``.
 
 Sign conventions (JSBSim standard, checked on the c172p): elevator + = nose
 down, aileron + = roll right, rudder + = nose left, steer + = turn right.
 
 Per-aircraft settings are an :class:`AircraftSettings`; :data:`AIRCRAFT_SETTINGS`
-holds the c172p (flown and tuned) and the A320G (first guess, scaled).
+holds the c172p (tuned and tested) and the A320G (tuned on straight-in
+approaches; contact units named explicitly because the model declares its
+airframe points as BOGEY units).
 """
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from planner.path import FINAL, Trajectory
 from sim.atmosphere import calibrated_kt, planning_tas_kt  # noqa: F401  (re-exported)
+from sim.session import discover_contacts
 
 G_FPS2 = 32.174
 FPS_PER_KT = 6076.115_49 / 3600.0
@@ -97,6 +111,8 @@ class Gains:
     # flare: theta_cmd = theta_flare + kp * (vs_cmd - vs) + ki * integral (deg, fps)
     flare_kp_deg_per_fps: float = 1.5
     flare_ki_deg_per_fps_s: float = 1.5
+    flare_kd_deg_per_fps2: float = 0.3  # vertical-acceleration damping (balloon)
+    flare_ff: float = 1.0  # pitch feed-forward = flare_ff * (path-angle command - path angle at flare entry)
     # ground: steer = kp * (heading error - atan(cross / L_ground)) (norm per rad)
     ground_steer_kp: float = 1.5
     ground_steer_kr: float = 0.5
@@ -122,6 +138,7 @@ class AircraftSettings:
     energy_deadband_ft: float = 15.0
     energy_range_ft: float = 30.0  # energy-height error that moves the drag demand by 1
     drag_rate_per_s: float = 0.25
+    speed_ramp_kt_s: float = 1.0  # speed command slew when configuring
     config_freeze_agl_ft: float = 150.0
     slip_off_agl_ft: float = 40.0
     gear_commit_agl_ft: float = 500.0  # retractable gear always down below this
@@ -146,12 +163,13 @@ class AircraftSettings:
     elevator_trim_norm: float = 0.0  # initial elevator integrator (glide trim guess)
     steer_property: str | None = "fcs/steer-cmd-norm"
     main_gear_units: tuple[int, ...] | None = None  # None: read from the model
+    nose_gear_units: tuple[int, ...] | None = None  # with main_gear_units: all other units are airframe
 
     def __post_init__(self) -> None:
         if not isinstance(self.gains, Gains):
             raise ValueError(f"gains must be a Gains value, got {self.gains!r}")
         for name, value in self.__dict__.items():
-            if name in ("model", "gains", "has_speedbrake", "steer_property", "main_gear_units",
+            if name in ("model", "gains", "has_speedbrake", "steer_property", "main_gear_units", "nose_gear_units",
                         "elevator_trim_norm", "pitch_min_deg", "ground_pitch_deg",
                         "rollout_elevator_norm"):
                 continue
@@ -165,33 +183,36 @@ class AircraftSettings:
 
 AIRCRAFT_SETTINGS: dict[str, AircraftSettings] = {
     "c172p": AircraftSettings(model="c172p", elevator_trim_norm=-0.15, config_freeze_agl_ft=60.0),
-    # First guess for the project's A320-class model (not flown yet): slower roll
-    # and pitch response, larger L1 and ground length, speedbrake, earlier flare,
-    # tail-strike pitch limit, higher configuration heights.
+    # The project's A320-class model: larger L1 and ground length, stiffer pitch
+    # loops, faster speed slew, speedbrake instead of a slip, a high flare with
+    # path-angle feed-forward, tail-strike pitch limit, higher configuration heights.
     "A320G": AircraftSettings(
         model="A320G",
         gains=Gains(
             l1_period_s=18.0, l1_min_ft=600.0, bank_lead_s=2.0, max_bank_deg=45.0,
             roll_kp=1.2, roll_kd=0.5, roll_ki=0.2,
             beta_kp=2.0, beta_ki=0.5, yaw_kr=1.0,
-            pitch_kp=3.0, pitch_kq=1.5, pitch_ki=1.0,
-            speed_kp_deg_per_kt=0.4, speed_ki_deg_per_kt_s=0.04, speed_kd_deg_per_kt_s=1.5,
-            flare_kp_deg_per_fps=0.5, flare_ki_deg_per_fps_s=0.4,
+            pitch_kp=8.0, pitch_kq=6.0, pitch_ki=4.0,
+            speed_kp_deg_per_kt=0.8, speed_ki_deg_per_kt_s=0.15, speed_kd_deg_per_kt_s=3.0,
+            flare_kp_deg_per_fps=0.6, flare_ki_deg_per_fps_s=0.2, flare_kd_deg_per_fps2=0.5, flare_ff=1.0,
             ground_steer_kp=2.0, ground_l_ft=400.0,
         ),
         has_speedbrake=True,
-        max_slip_deg=5.0,
+        max_slip_deg=0.0,  # airliner: speedbrake, no forward slip
         energy_deadband_ft=30.0,
         energy_range_ft=250.0,
         drag_rate_per_s=0.15,
+        speed_ramp_kt_s=3.0,
         config_freeze_agl_ft=400.0,
         slip_off_agl_ft=150.0,
         gear_commit_agl_ft=1000.0,
         clean_final_gear_agl_ft=1500.0,
         min_final_ft=0.0,
         flare_min_ft=25.0,
-        flare_max_ft=60.0,
-        flare_tau_s=2.5,
+        flare_max_ft=100.0,
+        flare_tau_s=4.0,
+        touchdown_pitch_deg=5.5,
+        hold_off_ft=8.0,
         touchdown_sink_fps=2.0,
         pitch_min_deg=-10.0,
         pitch_max_deg=15.0,
@@ -200,6 +221,7 @@ AIRCRAFT_SETTINGS: dict[str, AircraftSettings] = {
         brake_norm=0.6,
         brake_delay_s=2.0,
         main_gear_units=(1, 2),
+        nose_gear_units=(0,),  # units 3-8 (tail, nacelles, wingtips, forward fuselage) are airframe points
     ),
 }
 
@@ -401,9 +423,9 @@ class Guidance:
         st = self.settings.steer_property
         self._n_steer = node(st) if st and session.has_property(st) else None
         contacts = session.contacts
-        if self.settings.main_gear_units is not None:
-            from sim.session import discover_contacts
-            contacts = discover_contacts(session.fdm, tuple(self.settings.main_gear_units))
+        mg, ng = self.settings.main_gear_units, self.settings.nose_gear_units
+        if (mg is not None and tuple(mg) != contacts.main) or (ng is not None and tuple(ng) != contacts.nose):
+            contacts = discover_contacts(session.fdm, mg, ng)
         self.contacts = contacts
         self._n_main_agl = [node(contacts.agl_property(i)) for i in contacts.main]
         self._n_main_wow = [node(contacts.wow_property(i)) for i in contacts.main]
@@ -418,11 +440,16 @@ class Guidance:
         self._v_prev = self._n_vc.get_double_value()
         self._vdot = 0.0
         self._speed_cmd = float(profile.best_glide_kt)
+        self._vcmd_prev = self._speed_cmd
+        self._vcmd_rate = 0.0
+        self._vs_prev = -self._n_vd.get_double_value()
+        self._vs_dot = 0.0
         self._drag = 0.0
         self._drag_nominal = 0.0
         self._flap_frozen: float | None = None
         self._gear_cmd = 0.0
         self._flare_theta0 = 0.0
+        self._flare_gamma0_deg = 0.0
         self._floor_deg: float | None = None
         self._td_theta_deg = 0.0
         self._i_flare = 0.0
@@ -539,7 +566,7 @@ class Guidance:
                 mode = self._enter_final(h_err, at_final)
         if mode in (GLIDE, FINAL_APPROACH) and h_wheel <= _clamp(s.flare_tau_s * max(-vs, 0.0),
                                                                   s.flare_min_ft, s.flare_max_ft):
-            mode = self._enter_flare(theta, h_wheel)
+            mode = self._enter_flare(theta, math.atan2(vs, max(gs, 1.0)) * _R2D)
         self.mode = mode
 
         airborne = mode in (GLIDE, FINAL_APPROACH, FLARE)
@@ -581,13 +608,26 @@ class Guidance:
             rud = _clamp(-gn.beta_kp * b_err + gn.yaw_kr * (r - r_turn) + self._i_yaw
                          - gn.aileron_rudder_ff * ail, -1.0, 1.0)
             # longitudinal
-            self._vdot += (((vc - self._v_prev) / dt) - self._vdot) * (dt / (gn.speed_rate_tau_s + dt))
+            alpha_f = dt / (gn.speed_rate_tau_s + dt)
+            self._vdot += (((vc - self._v_prev) / dt) - self._vdot) * alpha_f
             self._v_prev = vc
+            # rate of the speed command (a ramp is followed, not damped against)
+            self._vcmd_rate += (((self._speed_cmd - self._vcmd_prev) / dt) - self._vcmd_rate) * alpha_f
+            self._vcmd_prev = self._speed_cmd
+            self._vs_dot += (((vs - self._vs_prev) / dt) - self._vs_dot) * alpha_f
+            self._vs_prev = vs
             if mode == FLARE:
                 vs_cmd = -(max(h_wheel, 0.0) / s.flare_tau_s + s.touchdown_sink_fps)
                 ev = vs_cmd - vs
-                self._i_flare = _clamp(self._i_flare + gn.flare_ki_deg_per_fps_s * ev * dt, -15.0, 15.0)
-                law = self._flare_theta0 + gn.flare_kp_deg_per_fps * ev + self._i_flare
+                if ev < 0.0 and self._i_flare < 0.0:
+                    ev_i = 0.0  # no negative wind-up (it would dive once the balloon is over)
+                else:
+                    ev_i = ev
+                self._i_flare = _clamp(self._i_flare + gn.flare_ki_deg_per_fps_s * ev_i * dt, -15.0, 15.0)
+                # feed-forward: at constant alpha the pitch change is the path-angle change
+                gamma_cmd_deg = math.atan2(vs_cmd, max(gs, 1.0)) * _R2D
+                law = self._flare_theta0 + gn.flare_ff * (gamma_cmd_deg - self._flare_gamma0_deg) \
+                    + gn.flare_kp_deg_per_fps * ev + self._i_flare - gn.flare_kd_deg_per_fps2 * self._vs_dot
                 if h_wheel <= s.hold_off_ft:
                     # hold-off: a pitch floor that creeps up (not while climbing) toward touchdown pitch
                     if self._floor_deg is None:
@@ -597,13 +637,15 @@ class Guidance:
                     if self._floor_deg > law:
                         self._i_flare -= gn.flare_ki_deg_per_fps_s * ev * dt  # no wind-up under the floor
                         law = self._floor_deg
-                theta_cmd_deg = _clamp(law, s.pitch_min_deg, s.max_touchdown_pitch_deg)
+                # never below the entry attitude: a balloon is held, not dived out of
+                theta_cmd_deg = _clamp(law, max(s.pitch_min_deg, min(self._flare_theta0, s.touchdown_pitch_deg)),
+                                       s.max_touchdown_pitch_deg)
             else:
                 ev = vc - self._speed_cmd
                 lo, hi = s.pitch_min_deg, s.pitch_max_deg
                 self._theta_int_deg = _clamp(self._theta_int_deg + gn.speed_ki_deg_per_kt_s * ev * dt, lo, hi)
                 theta_cmd_deg = _clamp(self._theta_int_deg + gn.speed_kp_deg_per_kt * ev
-                                       + gn.speed_kd_deg_per_kt_s * self._vdot, lo, hi)
+                                       + gn.speed_kd_deg_per_kt_s * (self._vdot - self._vcmd_rate), lo, hi)
             elev = self._pitch_loop(theta_cmd_deg, theta, q, phi, vt, dt)
             self._n_ail.set_double_value(ail)
             self._n_rud.set_double_value(rud)
@@ -666,12 +708,14 @@ class Guidance:
             self._n_sb.set_double_value(extra)
         vb, va = float(self.profile.best_glide_kt), float(self.profile.approach_kt)
         target_v = vb + (va - vb) * flap_frac
-        self._speed_cmd += _clamp(target_v - self._speed_cmd, -1.0 * dt, 1.0 * dt)
+        ramp = s.speed_ramp_kt_s * dt
+        self._speed_cmd += _clamp(target_v - self._speed_cmd, -ramp, ramp)
         slip_scale = _clamp((h_agl_rw - s.slip_off_agl_ft) / max(s.slip_off_agl_ft, 1.0), 0.0, 1.0)
         return extra * s.max_slip_deg * _D2R * slip_scale
 
-    def _enter_flare(self, theta: float, h_wheel: float) -> str:
+    def _enter_flare(self, theta: float, gamma_deg: float) -> str:
         self._flare_theta0 = theta * _R2D
+        self._flare_gamma0_deg = gamma_deg
         self._floor_deg = None
         self._i_flare = 0.0
         return FLARE
@@ -690,8 +734,13 @@ class Guidance:
         nose_down = any(n.get_double_value() > 0.5 for n in self._n_nose_wow) if self._n_nose_wow else True
         if nose_down and self._t_nose is None:
             self._t_nose = t
-        # pitch: lower the nose gently, then neutral elevator once on the nose wheel
-        if self._t_nose is None:
+        # pitch: lower the nose gently, then neutral elevator once on the nose wheel;
+        # after a bounce (no wheel on the ground) hold the touchdown attitude
+        airborne = not nose_down and not self.main_wow()
+        if airborne and self._t_nose is None:
+            theta_cmd_deg = min(self._td_theta_deg, s.max_touchdown_pitch_deg)
+            self._n_elev.set_double_value(self._pitch_loop(theta_cmd_deg, theta, q, 0.0, vt, dt))
+        elif self._t_nose is None:
             frac = _clamp((t - self._t_touchdown) / 2.0, 0.0, 1.0)
             theta_cmd_deg = self._td_theta_deg + (s.ground_pitch_deg - self._td_theta_deg) * frac
             theta_cmd_deg = min(theta_cmd_deg, s.max_touchdown_pitch_deg)

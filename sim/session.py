@@ -13,7 +13,9 @@ a 9:1 to 15:1 glide) and the autopilot's speed loop settles the glide.
 Contact units are read from the model: ``gear/num-units`` counts every contact
 point; JSBSim binds BOGEY units as ``gear/unit[i]/...`` and STRUCTURE units as
 ``contact/unit[i]/...``. Main gear: the bogeys aft of the most forward one (the
-nose wheel) unless the caller names them.
+nose wheel) unless the caller names them; naming both main and nose gear makes
+every other unit an airframe point (for models, like A320G, that declare
+airframe points as BOGEY units).
 """
 from __future__ import annotations
 
@@ -156,40 +158,66 @@ class SessionConfig:
 
 @dataclass(frozen=True)
 class ContactUnits:
-    """Contact unit indices of a model (``gear/num-units`` numbering)."""
+    """Contact unit indices of a model (``gear/num-units`` numbering).
+
+    ``structure`` are airframe points (a WOW on one is a strike). ``prefixes[i]``
+    is where unit i's properties live: ``"gear"`` (BOGEY) or ``"contact"``
+    (STRUCTURE); a model may declare airframe points as BOGEY units.
+    """
 
     nose: tuple[int, ...]
     main: tuple[int, ...]
     structure: tuple[int, ...]
+    prefixes: tuple[str, ...] = ()
 
     @property
     def bogeys(self) -> tuple[int, ...]:
         return tuple(sorted(self.nose + self.main))
 
+    def _prefix(self, i: int) -> str:
+        if self.prefixes:
+            return self.prefixes[i]
+        return "contact" if i in self.structure else "gear"
+
     def wow_property(self, i: int) -> str:
-        return f"{'contact' if i in self.structure else 'gear'}/unit[{i}]/WOW"
+        return f"{self._prefix(i)}/unit[{i}]/WOW"
 
     def agl_property(self, i: int) -> str:
-        return f"{'contact' if i in self.structure else 'gear'}/unit[{i}]/AGL-ft"
+        return f"{self._prefix(i)}/unit[{i}]/AGL-ft"
 
 
-def discover_contacts(fdm, main_gear: tuple[int, ...] | None = None) -> ContactUnits:
-    """Read the contact units from a loaded model (see module docstring)."""
+def discover_contacts(fdm, main_gear: tuple[int, ...] | None = None,
+                      nose_gear: tuple[int, ...] | None = None) -> ContactUnits:
+    """Read the contact units from a loaded model (see module docstring).
+
+    With both ``main_gear`` and ``nose_gear`` given, every other unit is an
+    airframe point whatever its JSBSim type; with only ``main_gear``, the other
+    BOGEY units are nose gear and the STRUCTURE units airframe points.
+    """
     pm = fdm.get_property_manager()
     n = int(fdm["gear/num-units"])
+    prefixes: list[str] = []
     bogeys: list[int] = []
     structure: list[int] = []
     for i in range(n):
         if pm.hasNode(f"gear/unit[{i}]/WOW"):
             bogeys.append(i)
+            prefixes.append("gear")
         elif pm.hasNode(f"contact/unit[{i}]/WOW"):
             structure.append(i)
+            prefixes.append("contact")
+        else:
+            prefixes.append("gear")
     if not bogeys:
         raise ValueError(f"model has no BOGEY contact units (gear/num-units = {n}); cannot land it")
-    if main_gear is not None:
-        bad = [i for i in main_gear if i not in bogeys]
-        if bad or not main_gear:
-            raise ValueError(f"main_gear must name bogey units among {bogeys}, got {main_gear!r}")
+    for name, units in (("main_gear", main_gear), ("nose_gear", nose_gear)):
+        if units is not None and (not all(isinstance(i, int) and i in bogeys for i in units)
+                                  or (name == "main_gear" and not units)):
+            raise ValueError(f"{name} must name BOGEY units among {bogeys}, got {units!r}")
+    if main_gear is not None and nose_gear is not None:
+        main, nose = tuple(main_gear), tuple(nose_gear)
+        structure = [i for i in range(n) if i not in main and i not in nose]
+    elif main_gear is not None:
         main = tuple(main_gear)
         nose = tuple(i for i in bogeys if i not in main)
     elif len(bogeys) >= 3:
@@ -199,7 +227,7 @@ def discover_contacts(fdm, main_gear: tuple[int, ...] | None = None) -> ContactU
         main = tuple(i for i in bogeys if i != front)
     else:
         nose, main = (), tuple(bogeys)
-    return ContactUnits(nose=nose, main=main, structure=tuple(structure))
+    return ContactUnits(nose=nose, main=main, structure=tuple(structure), prefixes=tuple(prefixes))
 
 
 @dataclass(frozen=True)
@@ -229,7 +257,8 @@ class SimState:
 class EngineOutSession:
     """A JSBSim executive started in an engine-out glide (see module docstring)."""
 
-    def __init__(self, config: SessionConfig, *, main_gear: tuple[int, ...] | None = None) -> None:
+    def __init__(self, config: SessionConfig, *, main_gear: tuple[int, ...] | None = None,
+                 nose_gear: tuple[int, ...] | None = None) -> None:
         if not isinstance(config, SessionConfig):
             raise ValueError(f"config must be a SessionConfig, got {config!r}")
         self.config = config
@@ -265,7 +294,7 @@ class EngineOutSession:
             fdm["atmosphere/turb-type"] = 3
             fdm["atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps"] = c.turbulence.windspeed_20ft_fps
             fdm["atmosphere/turbulence/milspec/severity"] = c.turbulence.severity
-        self.contacts = discover_contacts(fdm, main_gear)
+        self.contacts = discover_contacts(fdm, main_gear, nose_gear)
         self.num_engines = self._count_engines()
         self._wow_nodes = [self.node(self.contacts.wow_property(i)) for i in range(self._num_units())]
         self._time = self.node("simulation/sim-time-sec")

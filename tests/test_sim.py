@@ -134,6 +134,21 @@ def test_session_turbulence_and_extra_properties():
     assert s.fdm["fcs/speedbrake-cmd-norm"] == pytest.approx(0.25)
 
 
+def test_a320g_session_contacts_from_settings():
+    from aircraft.fdm import project_models
+    from sim.guidance import settings_for
+    if "A320G" not in project_models():
+        pytest.skip("A320G model not present")
+    st = settings_for("A320G")
+    s = EngineOutSession(SessionConfig("A320G", 40.8, -73.9, 5000.0, 0.0, 215.0),
+                         main_gear=st.main_gear_units, nose_gear=st.nose_gear_units)
+    assert s.contacts.nose == (0,) and s.contacts.main == (1, 2)
+    assert s.contacts.structure == tuple(range(3, int(s.fdm["gear/num-units"])))
+    assert s.contacts.wow_property(5) == "gear/unit[5]/WOW"  # airframe point declared as a BOGEY
+    s.step(240)
+    assert all(abs(s.fdm[f"propulsion/engine[{i}]/thrust-lbs"]) < 1.0 for i in range(s.num_engines))
+
+
 @pytest.mark.parametrize("kwargs, field", [
     (dict(alt_ft=100.0, terrain_elevation_ft=500.0), "alt_ft"),
     (dict(heading_deg=400.0), "heading_deg"),
@@ -243,6 +258,27 @@ def test_guidance_follows_straight_and_turn():
     assert min(kcas) > 62.0 and max(kcas) < 68.0
     assert np.sqrt(np.mean(np.square(beta))) < 1.5
     assert g.path.s[g._k] > 9000.0  # got round the turn and well up the exit leg
+
+
+def test_guidance_flies_a_two_turn_spiral():
+    bank, turns, alt = 30.0, 2, 5000.0
+    r = planning_tas_kt(PROFILE.best_glide_kt, alt - 800.0) ** 2 / (11.29 * math.tan(math.radians(bank)))
+    pts = [(0.0, y, alt - y / 9.3, 0.0) for y in np.arange(0.0, 1001.0, 100.0)]
+    n = int(math.ceil(2 * math.pi * r * turns / 90.0))
+    for i in range(1, n + 1):
+        a = 2 * math.pi * turns * i / n
+        pts.append((r - r * math.cos(a), 1000.0 + r * math.sin(a), pts[10][2] - r * a / 8.0, bank))
+    traj = Trajectory(np.array(pts), np.array([STRAIGHT] * 11 + [2] * n))
+    s = EngineOutSession(SessionConfig("c172p", 42.0, -73.0, alt, 0.0, 65.0))
+    g = Guidance(s, traj, FlatFrame(42.0, -73.0), PROFILE)
+    xte = []
+    while g.path.s[g._k] < g.path.s_threshold - 200.0 and s.t_s < 200.0:
+        s.step(s.config.steps_per_guidance)
+        st = g.update()
+        if st.t_s > 12.0:
+            xte.append(abs(st.cross_track_ft))
+    assert g.path.s[g._k] > 1000.0 + 2 * math.pi * r * turns - 300.0  # went round both loops
+    assert max(xte) < 20.0 and math.sqrt(np.mean(np.square(xte))) < 6.0
 
 
 def test_set_trajectory_restarts_at_nearest_point_ahead():
