@@ -39,9 +39,9 @@ Flare
     ``flare_ff`` x (path-angle change asked) + PI on the vertical-speed error -
     damping on vertical acceleration, never below the entry pitch (a balloon is
     held, not dived out of), at most ``max_touchdown_pitch_deg``; below
-    ``hold_off_ft`` a pitch floor creeps up toward ``touchdown_pitch_deg``. The
-    rudder aligns the nose with the runway (de-crab), bank limited to
-    ``min_bank_limit_deg`` (half of it near the ground).
+    ``hold_off_ft`` a pitch floor creeps up toward ``touchdown_pitch_deg``. Below
+    ``decrab_ft`` the rudder aligns the nose with the runway (de-crab), bank
+    limited to ``min_bank_limit_deg`` (half of it near the ground).
 Rollout
     At the first main-wheel contact: nose lowered over 2 s (touchdown attitude
     held after a bounce), speedbrake (ground spoilers) out, brakes
@@ -147,6 +147,7 @@ class AircraftSettings:
     flare_min_ft: float = 8.0
     flare_max_ft: float = 40.0
     flare_tau_s: float = 2.5
+    decrab_ft: float = 15.0  # main-wheel height below which the rudder aligns the nose with the runway
     touchdown_sink_fps: float = 1.5
     pitch_min_deg: float = -15.0
     pitch_max_deg: float = 15.0
@@ -161,6 +162,7 @@ class AircraftSettings:
     brake_taper_fps: float = 15.0
     stop_speed_fps: float = 1.5
     elevator_trim_norm: float = 0.0  # initial elevator integrator (glide trim guess)
+    gain_schedule_kcas: float = 0.0  # > 0: inner-loop gains (not roll ki) scaled by (this / KCAS)^2, 0.3..1.5
     steer_property: str | None = "fcs/steer-cmd-norm"
     main_gear_units: tuple[int, ...] | None = None  # None: read from the model
     nose_gear_units: tuple[int, ...] | None = None  # with main_gear_units: all other units are airframe
@@ -189,8 +191,8 @@ AIRCRAFT_SETTINGS: dict[str, AircraftSettings] = {
     "A320G": AircraftSettings(
         model="A320G",
         gains=Gains(
-            l1_period_s=18.0, l1_min_ft=600.0, bank_lead_s=2.0, max_bank_deg=45.0,
-            roll_kp=1.2, roll_kd=0.5, roll_ki=0.2,
+            l1_period_s=18.0, l1_min_ft=600.0, bank_lead_s=1.0, max_bank_deg=50.0,
+            roll_kp=2.5, roll_kd=1.0, roll_ki=0.7,
             beta_kp=2.0, beta_ki=0.5, yaw_kr=1.0,
             pitch_kp=8.0, pitch_kq=6.0, pitch_ki=4.0,
             speed_kp_deg_per_kt=0.8, speed_ki_deg_per_kt_s=0.15, speed_kd_deg_per_kt_s=3.0,
@@ -203,6 +205,7 @@ AIRCRAFT_SETTINGS: dict[str, AircraftSettings] = {
         energy_range_ft=250.0,
         drag_rate_per_s=0.15,
         speed_ramp_kt_s=3.0,
+        gain_schedule_kcas=145.0,  # inner loops tuned at approach speed, softened at best glide
         config_freeze_agl_ft=400.0,
         slip_off_agl_ft=150.0,
         gear_commit_agl_ft=1000.0,
@@ -211,6 +214,7 @@ AIRCRAFT_SETTINGS: dict[str, AircraftSettings] = {
         flare_min_ft=25.0,
         flare_max_ft=100.0,
         flare_tau_s=4.0,
+        decrab_ft=25.0,
         touchdown_pitch_deg=5.5,
         hold_off_ft=8.0,
         touchdown_sink_fps=2.0,
@@ -588,24 +592,26 @@ class Guidance:
             a_lat = 2.0 * v_ref * v_ref / l1 * math.sin(eta)
             phi_cmd = math.atan(math.tan(phi_plan) + a_lat / G_FPS2)
             lim = max(abs(phi_plan) + gn.bank_margin_deg * _D2R, gn.min_bank_limit_deg * _D2R)
-            if mode == FLARE:
+            decrab = mode == FLARE and h_wheel <= s.decrab_ft
+            if decrab:
                 lim = gn.min_bank_limit_deg * _D2R * _clamp(h_wheel / max(s.flare_min_ft, 1.0), 0.5, 1.0)
             lim = min(lim, gn.max_bank_deg * _D2R)
             phi_cmd = _clamp(phi_cmd, -lim, lim)
             err = phi_cmd - phi
-            self._i_roll = _clamp(self._i_roll + gn.roll_ki * err * dt, -0.3, 0.3)
-            ail = _clamp(gn.roll_kp * err - gn.roll_kd * p + self._i_roll, -1.0, 1.0)
+            k = self._gain_scale(vc)
+            self._i_roll = _clamp(self._i_roll + gn.roll_ki * err * dt, -0.3, 0.3)  # ki not scheduled
+            ail = _clamp(k * (gn.roll_kp * err - gn.roll_kd * p) + self._i_roll, -1.0, 1.0)
             # yaw
             r_turn = G_FPS2 / vt * math.sin(phi) * math.cos(theta)
-            if mode == FLARE:
+            if decrab:
                 psi_grid = self._n_psi.get_double_value() + self._conv
                 psi_err = _wrap_pi(cl.heading_grid_deg * _D2R - psi_grid)
                 b_err = psi_err  # as if beta_cmd = beta - psi_err: rudder aligns the nose (de-crab)
                 r_turn = 0.0
             else:
                 b_err = beta - beta_cmd
-            self._i_yaw = _clamp(self._i_yaw - gn.beta_ki * b_err * dt, -0.5, 0.5)
-            rud = _clamp(-gn.beta_kp * b_err + gn.yaw_kr * (r - r_turn) + self._i_yaw
+            self._i_yaw = _clamp(self._i_yaw - k * gn.beta_ki * b_err * dt, -0.5, 0.5)
+            rud = _clamp(k * (-gn.beta_kp * b_err + gn.yaw_kr * (r - r_turn)) + self._i_yaw
                          - gn.aileron_rudder_ff * ail, -1.0, 1.0)
             # longitudinal
             alpha_f = dt / (gn.speed_rate_tau_s + dt)
@@ -646,7 +652,7 @@ class Guidance:
                 self._theta_int_deg = _clamp(self._theta_int_deg + gn.speed_ki_deg_per_kt_s * ev * dt, lo, hi)
                 theta_cmd_deg = _clamp(self._theta_int_deg + gn.speed_kp_deg_per_kt * ev
                                        + gn.speed_kd_deg_per_kt_s * (self._vdot - self._vcmd_rate), lo, hi)
-            elev = self._pitch_loop(theta_cmd_deg, theta, q, phi, vt, dt)
+            elev = self._pitch_loop(theta_cmd_deg, theta, q, phi, vt, dt, k)
             self._n_ail.set_double_value(ail)
             self._n_rud.set_double_value(rud)
             self._n_elev.set_double_value(elev)
@@ -662,13 +668,21 @@ class Guidance:
         return self.status
 
     # -- pieces -----------------------------------------------------------------------
-    def _pitch_loop(self, theta_cmd_deg: float, theta: float, q: float, phi: float, vt: float, dt: float) -> float:
+    def _gain_scale(self, kcas: float) -> float:
+        """Control-power schedule ``(ref / KCAS)^2`` (1 when ``gain_schedule_kcas`` is 0)."""
+        ref = self.settings.gain_schedule_kcas
+        if ref <= 0.0:
+            return 1.0
+        return _clamp((ref / max(kcas, 1.0)) ** 2, 0.3, 1.5)
+
+    def _pitch_loop(self, theta_cmd_deg: float, theta: float, q: float, phi: float, vt: float, dt: float,
+                    k: float = 1.0) -> float:
         gn = self.settings.gains
         q_turn = G_FPS2 / vt * math.sin(phi) * math.tan(phi) * math.cos(theta)
         eth = theta_cmd_deg * _D2R - theta
-        raw = -gn.pitch_kp * eth + gn.pitch_kq * (q - q_turn) + self._i_elev
+        raw = k * (-gn.pitch_kp * eth + gn.pitch_kq * (q - q_turn)) + self._i_elev
         if -1.0 < raw < 1.0 or (raw >= 1.0 and eth > 0) or (raw <= -1.0 and eth < 0):
-            self._i_elev = _clamp(self._i_elev - gn.pitch_ki * eth * dt, -1.0, 1.0)
+            self._i_elev = _clamp(self._i_elev - k * gn.pitch_ki * eth * dt, -1.0, 1.0)
         return _clamp(raw, -1.0, 1.0)
 
     def _enter_final(self, h_err: float, planned_final: bool) -> str:
