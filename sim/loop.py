@@ -244,6 +244,9 @@ class ClosedLoop:
                     if abs(g0 - self.model.g0) > 0.01:
                         self._event(s.t_s, "g0_update", f"g0 {self.model.g0:.2f} -> {g0:.2f}")
                     self.model = self.prior_model.with_g0(g0)
+            if self.recorder is not None and out.g_hat is not None:
+                self.recorder.add_samples(s.t_s, math.nan, math.nan, math.nan, math.nan, math.nan,
+                                          g_hat=out.g_hat, g0=self.model.g0)
 
     def _record_rows(self) -> None:
         if self.recorder is None:
@@ -261,11 +264,6 @@ class ClosedLoop:
         samples = self.flight.advance(self.scenario.replan_period_s)
         if not self._frozen:
             self._feed_estimator(samples)
-        if self.recorder is not None:
-            for s in samples:
-                if self.log.g_hat and self.log.g_hat[-1][0] == s.t_s:
-                    self.recorder.add_samples(s.t_s, math.nan, math.nan, math.nan, math.nan, math.nan,
-                                              g_hat=self.log.g_hat[-1][1], g0=self.model.g0)
         self._record_rows()
         if self.flight.done:
             return
