@@ -34,6 +34,9 @@ class Trajectory:
 
     points: np.ndarray
     kinds: np.ndarray
+    #: kinetic energy height (ft) the FINAL leg bleeds off (0: the paper's model,
+    #: the final flown at one speed); see ``planner.trajectory``.
+    final_energy_ft: float = 0.0
 
     @property
     def xy_ft(self) -> np.ndarray:

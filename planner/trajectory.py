@@ -7,6 +7,15 @@ extended final of length ``e`` flown at the dirty ratio. ``e`` is solved so the
 path arrives at the threshold at runway elevation (``search="exact"``: bracket and
 Brent's method to 0.001 ft); ``search="linear"`` is the paper's reference, ``e``
 in 50 ft steps until the arrival is within 50 ft.
+
+Energy budget of the final (an extension of the paper, off by default): an
+aircraft that glides at best-glide speed and lands at approach speed releases
+``final_energy_ft = (v_glide^2 - v_approach^2) / 2g`` of kinetic energy height on
+the final. The dirty configuration dissipates total energy at ``1/g_dirty`` per
+ft, so the final is ``g_dirty * final_energy_ft`` longer than its height alone
+needs and is flown at a shallower geometric slope while the speed bleeds off
+(kinetic energy linear in distance). ``e`` is then at least
+``g_dirty * final_energy_ft``: the speed is never traded for height.
 """
 from __future__ import annotations
 
@@ -16,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from aircraft.model import CLEAN, DIRTY, GlideModel, check_bank_deg, turn_radius_ft
+from aircraft.model import CLEAN, DIRTY, G_KN2_PER_FT, GlideModel, check_bank_deg, turn_radius_ft
 from planner import dubins
 from planner.path import FINAL, SPIRAL, STRAIGHT, TURN, Pose, Trajectory
 
@@ -66,12 +75,15 @@ def plan_path(
     *,
     search: str = "exact",
     spiral: str = "auto",
+    final_energy_ft: float = 0.0,
 ) -> PlannedPath:
     """Plan from ``start`` to a landing ``threshold`` (its z is the runway elevation).
 
-    ``airspeed_kt`` is the true airspeed flown in the turns (it sets the radius).
+    ``airspeed_kt`` is the true airspeed flown in the turns (it sets the radius);
+    ``final_energy_ft`` the kinetic energy height released on the final (module doc).
     """
     bank_deg = check_bank_deg(bank_deg)
+    final_energy_ft = check_final_energy_ft(final_energy_ft)
     if search not in SEARCHES:
         raise ValueError(f"search must be one of {SEARCHES}, got {search!r}")
     if spiral not in SPIRAL_DIRECTIONS:
@@ -84,21 +96,26 @@ def plan_path(
     ux, uy = math.sin(math.radians(threshold.heading_deg)), math.cos(math.radians(threshold.heading_deg))
     start_xyh = (start.x_ft, start.y_ft, start.heading_deg)
     height_ft = start.z_ft - threshold.z_ft
+    e_min_ft = g_dirty * final_energy_ft  # final length that only bleeds the speed off
     evaluations = 0
 
-    def solve(e_ft: float) -> tuple[float, dubins.DubinsPath]:
-        """Height left at the threshold with no spiral, and the Dubins part, for ``e``."""
+    def solve(u_ft: float) -> tuple[float, dubins.DubinsPath]:
+        """Height left at the threshold with no spiral, and the Dubins part, for a
+        final ``u`` longer than ``e_min`` (with no energy budget, ``u`` is ``e``)."""
         nonlocal evaluations
         evaluations += 1
+        e_ft = e_min_ft + u_ft
         goal = (threshold.x_ft - e_ft * ux, threshold.y_ft - e_ft * uy, threshold.heading_deg)
         path = dubins.shortest(start_xyh, goal, radius)
-        return height_ft - _height_loss_ft(path, g_turn, g0) - e_ft / g_dirty, path
+        return height_ft - _height_loss_ft(path, g_turn, g0) - u_ft / g_dirty, path
+
+    def build(path, n_spiral, direction, u_ft, **kw):
+        return _build(start, threshold, path, n_spiral, direction, e_min_ft + u_ft, u_ft / g_dirty,
+                      g_turn, g0, bank_deg, final_energy_ft, evaluations=evaluations, **kw)
 
     excess0, path0 = solve(0.0)
     if excess0 < 0.0:
-        return _build(start, threshold, path0, 0, "", 0.0, g_turn, g0, g_dirty, bank_deg,
-                      reachable=False, arrival_error_ft=excess0, deficit_ft=-excess0,
-                      evaluations=evaluations)
+        return build(path0, 0, "", 0.0, reachable=False, arrival_error_ft=excess0, deficit_ft=-excess0)
     n_spiral = int(excess0 // spiral_cost_ft)
 
     if search == "linear":
@@ -122,9 +139,24 @@ def plan_path(
                 break
         n_spiral, e_ft, path, error = best
     direction = _spiral_direction(path, spiral) if n_spiral else ""
-    return _build(start, threshold, path, n_spiral, direction, e_ft, g_turn, g0, g_dirty, bank_deg,
-                  reachable=error > -EXACT_TOLERANCE_FT, arrival_error_ft=error, deficit_ft=0.0,
-                  evaluations=evaluations)
+    return build(path, n_spiral, direction, e_ft, reachable=error > -EXACT_TOLERANCE_FT,
+                 arrival_error_ft=error, deficit_ft=0.0)
+
+
+def check_final_energy_ft(value: float) -> float:
+    """Validate a final energy budget (ft of kinetic energy height, >= 0)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
+            or not 0.0 <= value <= 20000.0:
+        raise ValueError(f"final_energy_ft must be a finite number in [0, 20000] ft, got {value!r}")
+    return float(value) if value >= 1e-3 else 0.0  # below a thousandth of a foot: none
+
+
+def final_energy_ft(glide_tas_kt: float, approach_tas_kt: float) -> float:
+    """Kinetic energy height (ft) released slowing from ``glide_tas_kt`` to ``approach_tas_kt``."""
+    for name, v in (("glide_tas_kt", glide_tas_kt), ("approach_tas_kt", approach_tas_kt)):
+        if not isinstance(v, (int, float)) or not math.isfinite(v) or not 0.0 < v < 1000.0:
+            raise ValueError(f"{name} must be a finite true airspeed in (0, 1000) kt, got {v!r}")
+    return max(glide_tas_kt ** 2 - approach_tas_kt ** 2, 0.0) / (2.0 * G_KN2_PER_FT)
 
 
 def _solve_extension(solve, left0_ft, path0, spiral_ft, first_guess_ft):
@@ -177,8 +209,8 @@ def _spiral_direction(path: dubins.DubinsPath, spiral: str) -> str:
     return turns[-1] if turns else "L"
 
 
-def _build(start, threshold, path, n_spiral, direction, e_ft, g_turn, g0, g_dirty, bank_deg,
-           *, reachable, arrival_error_ft, deficit_ft, evaluations) -> PlannedPath:
+def _build(start, threshold, path, n_spiral, direction, e_ft, final_drop_ft, g_turn, g0, bank_deg,
+           final_energy_ft, *, reachable, arrival_error_ft, deficit_ft, evaluations) -> PlannedPath:
     r = path.radius_ft
     legs: list[tuple[str, float, int, float]] = []  # letter, length, kind, height loss per ft
     for letter, length in path.segments():
@@ -187,7 +219,7 @@ def _build(start, threshold, path, n_spiral, direction, e_ft, g_turn, g0, g_dirt
     if n_spiral:
         legs.append((direction, n_spiral * 2.0 * math.pi * r, SPIRAL, 1.0 / g_turn))
     if e_ft > 0.0:
-        legs.append(("S", e_ft, FINAL, 1.0 / g_dirty))
+        legs.append(("S", e_ft, FINAL, final_drop_ft / e_ft))
 
     x, y = start.x_ft, start.y_ft
     th = dubins.heading_to_math_rad(start.heading_deg)
@@ -207,7 +239,8 @@ def _build(start, threshold, path, n_spiral, direction, e_ft, g_turn, g0, g_dirt
         banks, kinds = [np.zeros(1)], [np.full(1, FINAL)]
     points = np.column_stack([np.concatenate(xs), np.concatenate(ys), np.concatenate(zs),
                               np.concatenate(banks)])
-    traj = Trajectory(points=points, kinds=np.concatenate(kinds).astype(np.int8))
+    traj = Trajectory(points=points, kinds=np.concatenate(kinds).astype(np.int8),
+                      final_energy_ft=final_energy_ft if e_ft > 0.0 else 0.0)
     total = sum(leg[1] for leg in legs)
     return PlannedPath(
         reachable=reachable, arrival_error_ft=float(arrival_error_ft), deficit_ft=float(deficit_ft),

@@ -65,11 +65,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from aircraft.model import G_KN2_PER_FT
 from planner.path import FINAL, Trajectory
 from sim.atmosphere import calibrated_kt, planning_tas_kt  # noqa: F401  (re-exported)
 from sim.session import discover_contacts
 
 G_FPS2 = 32.174
+KT_TO_FPS = 1.6878098571
 FPS_PER_KT = 6076.115_49 / 3600.0
 _D2R = math.pi / 180.0
 _R2D = 180.0 / math.pi
@@ -138,6 +140,10 @@ class AircraftSettings:
     energy_deadband_ft: float = 15.0
     energy_range_ft: float = 30.0  # energy-height error that moves the drag demand by 1
     drag_rate_per_s: float = 0.25
+    energy_ti_s: float = 0.0  # > 0: integral time of the drag demand (finds the drag a plan needs)
+    #: low on energy with the flaps coming up: speed back toward best glide (True), or hold
+    #: the plan's speed (False: where that speed gap is worth a lot of height, an airliner's)
+    stretch_to_best_glide: bool = True
     speed_ramp_kt_s: float = 1.0  # speed command slew when configuring
     config_freeze_agl_ft: float = 150.0
     slip_off_agl_ft: float = 40.0
@@ -171,7 +177,7 @@ class AircraftSettings:
         if not isinstance(self.gains, Gains):
             raise ValueError(f"gains must be a Gains value, got {self.gains!r}")
         for name, value in self.__dict__.items():
-            if name in ("model", "gains", "has_speedbrake", "steer_property", "main_gear_units", "nose_gear_units",
+            if name in ("model", "gains", "has_speedbrake", "stretch_to_best_glide", "steer_property", "main_gear_units", "nose_gear_units",
                         "elevator_trim_norm", "pitch_min_deg", "ground_pitch_deg",
                         "rollout_elevator_norm"):
                 continue
@@ -204,6 +210,8 @@ AIRCRAFT_SETTINGS: dict[str, AircraftSettings] = {
         energy_deadband_ft=30.0,
         energy_range_ft=250.0,
         drag_rate_per_s=0.15,
+        energy_ti_s=15.0,
+        stretch_to_best_glide=False,
         speed_ramp_kt_s=3.0,
         gain_schedule_kcas=145.0,  # inner loops tuned at approach speed, softened at best glide
         config_freeze_agl_ft=400.0,
@@ -328,6 +336,8 @@ class GuidedPath:
         self.final_start = (finals[0] - 1) if finals else None
         self.s_threshold = self.s[self.n_plan - 1]
         self.s_final_start = self.s[self.final_start] if self.final_start is not None else None
+        #: kinetic energy height the plan bleeds off on its final (0: flown at approach speed)
+        self.final_energy_ft = float(getattr(trajectory, "final_energy_ft", 0.0) or 0.0)
 
     def project(self, k: int, x: float, y: float, window_ft: float) -> tuple[int, float, float]:
         """Closest segment j in [k, k + window]: (j, a_ft along it, cross-track e_ft + right)."""
@@ -450,6 +460,7 @@ class Guidance:
         self._vs_dot = 0.0
         self._drag = 0.0
         self._drag_nominal = 0.0
+        self._planned_final = False
         self._flap_frozen: float | None = None
         self._gear_cmd = 0.0
         self._flare_theta0 = 0.0
@@ -580,7 +591,7 @@ class Guidance:
             # total-energy height error: speed above the commanded one is height to lose too
             v_cmd_tas = vt * self._speed_cmd / max(vc, 1.0)
             e_err = h_err + (vt * vt - v_cmd_tas * v_cmd_tas) / (2.0 * G_FPS2)
-            beta_cmd = self._energy(e_err, h_agl_rw, dt)
+            beta_cmd = self._energy(e_err, h_agl_rw, dt, self._approach_kcas(s_along, vc, vt))
         elif mode == GLIDE:
             self._speed_cmd = float(self.profile.best_glide_kt)
 
@@ -687,6 +698,7 @@ class Guidance:
 
     def _enter_final(self, h_err: float, planned_final: bool) -> str:
         self.final_height_error_ft = h_err
+        self._planned_final = planned_final
         self._drag_nominal = 1.0 if planned_final else 0.0
         self._drag = self._drag_nominal
         if planned_final:
@@ -694,11 +706,30 @@ class Guidance:
             self._n_gear.set_double_value(1.0)
         return FINAL_APPROACH
 
-    def _energy(self, h_err: float, h_agl_rw: float, dt: float) -> float:
-        """Drag demand from the height error; sets flaps, gear, speedbrake, speed; returns beta_cmd (rad)."""
+    def _approach_kcas(self, s_along: float, vc: float, vt_fps: float) -> float:
+        """Dirty-configuration speed at ``s_along``: approach speed, or on a plan that
+        budgets the final's kinetic energy, the speed of that plan (kinetic energy
+        falling linearly from the final's start to the approach speed at the threshold)."""
+        va = float(self.profile.approach_kt)
+        path = self.path
+        if path.final_energy_ft <= 0.0 or path.s_final_start is None:
+            return va
+        span = max(path.s_threshold - path.s_final_start, 1.0)
+        frac = _clamp((path.s_threshold - s_along) / span, 0.0, 1.0)
+        ratio = max(vc, 1.0) / (vt_fps / KT_TO_FPS)  # CAS / TAS here
+        va_tas = va / ratio
+        v_tas = math.sqrt(va_tas * va_tas + 2.0 * G_KN2_PER_FT * path.final_energy_ft * frac)
+        return min(v_tas * ratio, float(self.profile.best_glide_kt))
+
+    def _energy(self, h_err: float, h_agl_rw: float, dt: float, va: float) -> float:
+        """Drag demand from the energy-height error; sets flaps, gear, speedbrake and the
+        speed (``va`` is the dirty speed here); returns beta_cmd (rad)."""
         s = self.settings
         over = h_err - s.energy_deadband_ft if h_err > s.energy_deadband_ft else (
             h_err + s.energy_deadband_ft if h_err < -s.energy_deadband_ft else 0.0)
+        if s.energy_ti_s > 0.0:
+            self._drag_nominal = _clamp(self._drag_nominal + over / s.energy_range_ft * dt / s.energy_ti_s,
+                                        0.0, 2.0)
         target = _clamp(self._drag_nominal + over / s.energy_range_ft, 0.0, 2.0)
         step = s.drag_rate_per_s * dt
         self._drag += _clamp(target - self._drag, -step, step)
@@ -710,7 +741,7 @@ class Guidance:
             flap_frac = self._flap_frozen
         self._n_flap.set_double_value(flap_frac * s.full_flap_cmd_norm)
         gear = self._gear_cmd
-        if d > 0.05 or h_agl_rw < s.gear_commit_agl_ft or (self._drag_nominal == 0.0 and h_agl_rw < s.clean_final_gear_agl_ft):
+        if d > 0.05 or h_agl_rw < s.gear_commit_agl_ft or (not self._planned_final and h_agl_rw < s.clean_final_gear_agl_ft):
             gear = 1.0
         elif d <= 0.0 and h_agl_rw > s.gear_commit_agl_ft:
             gear = 0.0
@@ -720,8 +751,11 @@ class Guidance:
         extra = _clamp(d - 1.0, 0.0, 1.0)
         if s.has_speedbrake:
             self._n_sb.set_double_value(extra)
-        vb, va = float(self.profile.best_glide_kt), float(self.profile.approach_kt)
-        target_v = vb + (va - vb) * flap_frac
+        vb = float(self.profile.best_glide_kt)
+        if s.stretch_to_best_glide:
+            target_v = vb + (va - vb) * flap_frac
+        else:
+            target_v = va  # the plan's speed: trading height for speed when low only digs deeper
         ramp = s.speed_ramp_kt_s * dt
         self._speed_cmd += _clamp(target_v - self._speed_cmd, -ramp, ramp)
         slip_scale = _clamp((h_agl_rw - s.slip_off_agl_ft) / max(s.slip_off_agl_ft, 1.0), 0.0, 1.0)

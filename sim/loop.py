@@ -25,6 +25,7 @@ from aircraft.model import GlideModel
 from planner.geo import LocalFrame
 from planner.path import Pose
 from planner.plan import Candidate, PlanSet, plan_from_pose, site_pose
+from planner.trajectory import final_energy_ft
 from planner.runways import LandingSite, airport_runways, find_runway, load_sites
 from refinement import AltitudeAirspeedFilter, EstimatorParams, FilterParams, GlideRatioEstimator
 from sim.atmosphere import planning_tas_kt
@@ -121,6 +122,7 @@ class ClosedLoop:
         self.sites = resolve_sites(scenario)
         self.frame = LocalFrame(scenario.lat_deg, scenario.lon_deg, 0.0)
         self.targets = [(s, site_pose(self.frame, s)) for s in self.sites]
+        self._final_energy_ft = self._final_energy(scenario)
         prior = scenario.g0_prior or self.profile.g0
         dirty = scenario.dirty_g or self.profile.dirty_g
         self.prior_model = GlideModel.with_dirty_ratio(prior, dirty)
@@ -154,6 +156,15 @@ class ClosedLoop:
         self._after_replan(0.0, plans, switched=True)
 
     # ------------------------------------------------------------------ pieces
+    def _final_energy(self, scenario) -> float:
+        """Kinetic energy height bled off on the final, best glide to approach speed
+        (true airspeeds at the mean candidate elevation); 0 with ``final_energy = false``."""
+        if not scenario.final_energy:
+            return 0.0
+        elev = max(sum(s.elevation_ft for s in self.sites) / len(self.sites), 0.0)
+        return final_energy_ft(planning_tas_kt(self.profile.best_glide_kt, elev),
+                               planning_tas_kt(self.profile.approach_kt, elev))
+
     @staticmethod
     def _runway(site: LandingSite) -> Runway:
         return Runway.from_site(site, length_ft=site.landing_length_ft)
@@ -161,7 +172,8 @@ class ClosedLoop:
     def _plan(self, start: Pose, t_s: float) -> PlanSet:
         airspeed = planning_tas_kt(self.profile.best_glide_kt, max(start.z_ft, 0.0))
         self.log.replans += 1
-        return plan_from_pose(self.frame, start, self.targets, self.model, self.scenario.banks_deg, airspeed)
+        return plan_from_pose(self.frame, start, self.targets, self.model, self.scenario.banks_deg, airspeed,
+                              final_energy_ft=self._final_energy_ft)
 
     def _event(self, t_s: float, kind: str, text: str) -> None:
         self.log.events.append(LoopEvent(t_s, kind, text))

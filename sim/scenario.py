@@ -43,6 +43,7 @@ value is reported as ``FILE: section.key: what was wrong (what is allowed)``.
     replan = true                      # false: plan once at the start and fly it (open loop)
     replan_period_s = 1.0
     switch_margin = 0.1                # keep the current plan while within this utility of the best
+    final_energy = true                # budget the speed bled off on the final (false: the paper's model)
     [estimator]
     eta_s = 4.0
     omega_s = 10.0
@@ -75,7 +76,8 @@ _SECTIONS: dict[str, set[str]] = {
     "turbulence": {"windspeed_20ft_fps", "severity"},
     "sensors": {"rate_hz", "noise", "seed", "airspeed_sd_kt", "alt_sd_ft", "alt_quantum_ft", "dropout_prob"},
     "sites": {"airports", "runways", "file"},
-    "planning": {"g0_prior", "dirty_g", "banks_deg", "refine", "replan", "replan_period_s", "switch_margin"},
+    "planning": {"g0_prior", "dirty_g", "banks_deg", "refine", "replan", "replan_period_s", "switch_margin",
+                 "final_energy"},
     "estimator": {"eta_s", "omega_s", "sigma", "filter"},
     "run": {"max_time_s"},
 }
@@ -120,6 +122,7 @@ class Scenario:
     replan: bool = True
     replan_period_s: float = 1.0
     switch_margin: float = 0.1
+    final_energy: bool = True
     eta_s: float = 4.0
     omega_s: float = 10.0
     sigma: float = 5.0
@@ -252,6 +255,7 @@ def parse_scenario(data: dict[str, Any], source: str = "<scenario>", base_dir: P
         fields["replan"] = _bool("planning.replan", pl.get("replan", True))
         fields["replan_period_s"] = _num("planning.replan_period_s", pl.get("replan_period_s", 1.0), 0.05, 60.0)
         fields["switch_margin"] = _num("planning.switch_margin", pl.get("switch_margin", 0.1), 0.0, 1.0)
+        fields["final_energy"] = _bool("planning.final_energy", pl.get("final_energy", True))
         est = data.get("estimator", {})
         fields["eta_s"] = _num("estimator.eta_s", est.get("eta_s", 4.0), 0.0, 120.0, lo_open=True)
         fields["omega_s"] = _num("estimator.omega_s", est.get("omega_s", 10.0), 0.0, 600.0, lo_open=True)

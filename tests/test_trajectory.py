@@ -166,3 +166,50 @@ def test_bad_arguments():
 
 def test_kinds_names():
     assert KINDS == ("turn", "straight", "spiral", "final")
+
+
+# ---------------------------------------------------------------- final energy budget
+def test_final_energy_height_of_215_to_140_kt():
+    from planner.trajectory import final_energy_ft
+
+    assert final_energy_ft(215.0, 140.0) == pytest.approx((215 ** 2 - 140 ** 2) / (2 * 11.29))
+    assert final_energy_ft(140.0, 215.0) == 0.0  # never negative
+    with pytest.raises(ValueError, match="approach_tas_kt"):
+        final_energy_ft(215.0, float("nan"))
+
+
+@settings(max_examples=300, deadline=None)
+@given(poses, st.sampled_from([20.0, 30.0, 45.0]), st.floats(0, 1500), st.floats(0, 359.99))
+def test_final_energy_budget_invariants(pose, bank, energy_ft, rwy_heading):
+    x, y, h, z = pose
+    thr = Pose(0.0, 0.0, 20.0, rwy_heading)
+    start = Pose(x, y, 20.0 + z, h)
+    p = plan_path(start, thr, A320, bank, 210.0, final_energy_ft=energy_ft)
+    check_invariants(p, start, thr)  # never climbs: the speed is not traded for height
+    if p.reachable and energy_ft >= 1e-3:  # below: treated as none
+        # the final is long enough to bleed the speed off at the dirty ratio
+        assert p.extension_ft >= 9.0 * energy_ft - 1e-6
+        assert p.trajectory.final_energy_ft == energy_ft
+        pts, kinds = p.trajectory.points, p.trajectory.kinds
+        i0 = int(np.argmax(kinds == FINAL)) - 1
+        drop = pts[i0, 2] - pts[-1, 2]
+        # total energy lost on the final (height + speed) is the final's length / g_dirty
+        assert drop + energy_ft == pytest.approx(p.extension_ft / 9.0, abs=1.0)
+
+
+def test_final_energy_extends_reach_and_lengthens_final():
+    thr = Pose(0, 0, 20, 0)
+    start = Pose(0, -60000, 3500, 0)  # straight in, clean glide and a long final
+    plain = plan_path(start, thr, A320, 30, 210)
+    budget = plan_path(start, thr, A320, 30, 210, final_energy_ft=1179.4)
+    assert plain.reachable and budget.reachable
+    assert budget.extension_ft > plain.extension_ft
+    # the speed bled off on the final's first 9 x 1179.4 ft carries the aircraft there
+    low = Pose(0, -60000, 60000 / 17.25 + 20 - 100, 0)  # 100 ft short without the budget
+    assert not plan_path(low, thr, A320, 30, 210).reachable
+    assert plan_path(low, thr, A320, 30, 210, final_energy_ft=1179.4).reachable
+    lower = Pose(0, -60000, (60000 - 9 * 1179.4) / 17.25 + 20 - 50, 0)
+    p = plan_path(lower, thr, A320, 30, 210, final_energy_ft=1179.4)
+    assert not p.reachable and p.deficit_ft == pytest.approx(50.0, abs=1e-6)
+    with pytest.raises(ValueError, match="final_energy_ft"):
+        plan_path(start, thr, A320, 30, 210, final_energy_ft=-1.0)
