@@ -46,6 +46,11 @@ EXTRA_DRAG_PROPERTY = "aero/extra-drag-cd"
 #: more than STEADY_BANK_DEG since the previous sample, restarts its window.
 STEADY_SPEED_KT = 4.0
 STEADY_BANK_DEG = 3.0
+#: ... and samples of the first seconds after the engines quit are not fed at all:
+#: the speed is still settling onto best glide (a drift of 0.25 kt/s at 220 kt frees
+#: 5 ft/s of energy height, a sixth of the sink rate, read as a better glide). At
+#: 1 Hz with 1.5 kt airspeed noise such a drift is too small to detect per sample.
+ESTIMATOR_SETTLE_S = 25.0
 #: Sensor smoothing for the estimator: a steady-glide tuning (vertical-acceleration
 #: noise 0.15 ft/s^2). Manoeuvres restart the estimator window anyway (see above).
 SENSOR_FILTER = FilterParams(alt_accel_sd_ft_s2=0.15)
@@ -231,6 +236,8 @@ class ClosedLoop:
     def _feed_estimator(self, samples) -> None:
         target_kt = float(self.profile.best_glide_kt)
         for s in samples:
+            if s.t_s < ESTIMATOR_SETTLE_S:
+                continue
             tas, alt = s.tas_kt, s.pressure_alt_ft
             if self.filter is not None:
                 tas, alt = self.filter.update(tas, alt)
