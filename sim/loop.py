@@ -58,6 +58,12 @@ SENSOR_FILTER = FilterParams(alt_accel_sd_ft_s2=0.15)
 SWITCH_PERSISTENCE = 3
 #: With nothing reachable, stay with the current site while its deficit is this close to the smallest.
 MISS_STICKINESS_FT = 300.0
+#: A replan of the current (site, bank) whose remaining geometry matches the flown
+#: trajectory this closely (length and extended final, ft) is not swapped in: a
+#: fresh Dubins path from the current pose starts with a tiny arc whose direction
+#: flips with the heading error, and swapping it in every cycle makes the bank
+#: feed-forward weave (+-20 deg seen at 1 Hz replanning).
+SAME_PLAN_TOLERANCE_FT = 500.0
 
 
 @dataclass(frozen=True)
@@ -303,6 +309,9 @@ class ClosedLoop:
         if self._keep_flying_current(plans, chosen):
             self._after_replan(st.t_s, plans, False)
             return
+        if not switched and self._same_geometry(chosen):
+            self._after_replan(st.t_s, plans, False)
+            return
         if switched:
             self.log.plan_switches += 1 if st.t_s > 0 else 0
         site_changed = chosen.site != self.current.site
@@ -314,6 +323,18 @@ class ClosedLoop:
             self.flight.centreline = centreline
             self.flight.session.fdm["position/terrain-elevation-asl-ft"] = chosen.site.elevation_ft
         self._after_replan(st.t_s, plans, switched)
+
+    def _same_geometry(self, chosen: Candidate) -> bool:
+        """Whether ``chosen`` (same site and bank) only confirms the trajectory being flown."""
+        cur, status = self.current, self.flight.guidance.status
+        if status is None or not _same(chosen, cur.site, cur.bank_deg) or chosen.reachable != cur.reachable:
+            return False
+        a, b = cur.path, chosen.path
+        remaining_ft = a.length_ft - status.along_path_ft
+        return (a.spiral_turns == b.spiral_turns and a.spiral_direction == b.spiral_direction
+                and abs(a.extension_ft - b.extension_ft) <= SAME_PLAN_TOLERANCE_FT
+                and abs(b.length_ft - remaining_ft) <= SAME_PLAN_TOLERANCE_FT
+                and abs(status.cross_track_ft) < 150.0)
 
     def _keep_flying_current(self, plans: PlanSet, chosen: Candidate) -> bool:
         """Near the end of a plan a small deviation can make the shortest Dubins
