@@ -80,36 +80,75 @@ class LandingSite:
         return self.length_ft - self.displaced_ft
 
 
+_HEADER = ("airport", "runway", "lat_deg", "lon_deg", "elevation_ft", "heading_deg",
+           "length_ft", "width_ft", "displaced_ft")
+
+
+@cache
+def _table() -> tuple[list, list[LandingSite | None]]:
+    """The package data's records (file order) and a slot per record for its
+    :class:`LandingSite`, built and validated on first use (:func:`_site`).
+
+    A record is the line itself when the file has no quoting (the build script
+    writes none; split on first use), else csv's field list. Parsing is cheap;
+    constructing and validating 22,000 sites is not, and a run usually needs the
+    handful at one or two airports.
+    """
+    raw = resources.files("planner").joinpath(_DATA).read_bytes()
+    text = gzip.decompress(raw).decode("utf-8")
+    if '"' in text:
+        records: list = list(csv.reader(io.StringIO(text, newline="")))
+    else:
+        records = text.splitlines()
+        while records and not records[-1]:
+            records.pop()
+    header = records[0] if records else []
+    header = header.split(",") if isinstance(header, str) else header
+    if tuple(header) != _HEADER:
+        raise ValueError(f"{_DATA}: unexpected columns {header}; rebuild it with build_runways.py")
+    del records[0]
+    return records, [None] * len(records)
+
+
+def _fields(record) -> list[str]:
+    return record.split(",") if isinstance(record, str) else record
+
+
+def _site(i: int) -> LandingSite:
+    """Record ``i`` of the package data as a (validated, cached) :class:`LandingSite`."""
+    records, sites = _table()
+    site = sites[i]
+    if site is None:
+        a, r, la, lo, el, hd, ln, wd, dp = _fields(records[i])
+        site = sites[i] = LandingSite(a, r, float(la), float(lo), float(el), float(hd), float(ln), float(wd),
+                                      float(dp))
+    return site
+
+
 @cache
 def all_runways() -> tuple[LandingSite, ...]:
     """Every runway end in the package data, sorted by airport then designator."""
-    raw = resources.files("planner").joinpath(_DATA).read_bytes()
-    with io.TextIOWrapper(gzip.GzipFile(fileobj=io.BytesIO(raw)), encoding="utf-8", newline="") as text:
-        reader = csv.reader(text)
-        header = next(reader)
-        if tuple(header) != ("airport", "runway", "lat_deg", "lon_deg", "elevation_ft", "heading_deg",
-                             "length_ft", "width_ft", "displaced_ft"):
-            raise ValueError(f"{_DATA}: unexpected columns {header}; rebuild it with build_runways.py")
-        return tuple(
-            LandingSite(a, r, float(la), float(lo), float(el), float(hd), float(ln), float(wd), float(dp))
-            for a, r, la, lo, el, hd, ln, wd, dp in reader
-        )
+    return tuple(_site(i) for i in range(len(_table()[0])))
 
 
 @cache
-def _by_airport() -> dict[str, tuple[LandingSite, ...]]:
-    index: dict[str, list[LandingSite]] = {}
-    for site in all_runways():
-        index.setdefault(site.airport, []).append(site)
+def _by_airport() -> dict[str, tuple[int, ...]]:
+    """Airport ident -> its rows in the package data (file order)."""
+    records = _table()[0]
+    keys = [r.partition(",")[0] for r in records] if records and isinstance(records[0], str) \
+        else [r[0] if r else "" for r in records]
+    index: dict[str, list[int]] = {}
+    for i, key in enumerate(keys):
+        index.setdefault(key, []).append(i)
     return {k: tuple(v) for k, v in index.items()}
 
 
 @cache
 def _coords() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Threshold (lat_deg, lon_deg, lat_rad, lon_rad) arrays of ``all_runways()``."""
-    sites = all_runways()
-    lat = np.fromiter((s.lat_deg for s in sites), float, len(sites))
-    lon = np.fromiter((s.lon_deg for s in sites), float, len(sites))
+    fields = [_fields(r) for r in _table()[0]]
+    lat = np.array([f[2] for f in fields], dtype=float)  # the same values as float(text)
+    lon = np.array([f[3] for f in fields], dtype=float)
     return lat, lon, np.radians(lat), np.radians(lon)
 
 
@@ -127,7 +166,7 @@ def airport_runways(icao: str) -> list[LandingSite]:
     key = icao.strip().upper()
     if key not in _by_airport():
         raise ValueError(f"unknown airport '{key}'")
-    return list(_by_airport()[key])
+    return [_site(i) for i in _by_airport()[key]]
 
 
 def find_runway(icao: str, ident: str) -> LandingSite:
@@ -151,7 +190,6 @@ def runways_within(lat_deg: float, lon_deg: float, radius_nm: float) -> list[Lan
         raise ValueError(f"lon_deg must be a finite number in [-180, 180], got {lon_deg!r}")
     if not (_finite(radius_nm) and radius_nm >= 0.0):
         raise ValueError(f"radius_nm must be a finite number >= 0, got {radius_nm!r}")
-    sites = all_runways()
     lat_deg_all, lon_deg_all, lat, lon = _coords()
     lat0, lon0 = math.radians(lat_deg), math.radians(lon_deg)
     # Prefilter on the sphere (haversine); it is within 0.6 % of the ellipsoidal geodesic.
@@ -166,7 +204,7 @@ def runways_within(lat_deg: float, lon_deg: float, radius_nm: float) -> list[Lan
     dist_m = np.asarray(dist_m)
     inside = dist_m <= radius_m
     order = np.argsort(dist_m[inside], kind="stable")  # ties keep airport/runway order
-    return [sites[i] for i in near[inside][order]]
+    return [_site(int(i)) for i in near[inside][order]]
 
 
 def _site_number(path: str, line: int, field: str, text: str) -> float:

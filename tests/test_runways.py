@@ -94,6 +94,24 @@ def test_all_runways_is_cached_and_valid():
     assert all(s.runway for s in sites)
 
 
+def test_lazy_table_equals_a_full_csv_parse():
+    """Sites are built on demand from the parsed table; they equal a plain csv parse
+    of the package data row by row, and every lookup hands out the same objects."""
+    import csv
+    import gzip
+    from importlib import resources
+
+    raw = resources.files("planner").joinpath("data/runways.csv.gz").read_bytes()
+    rows = list(csv.reader(gzip.decompress(raw).decode("utf-8").splitlines()))[1:]
+    expected = [LandingSite(a, r, *map(float, nums)) for a, r, *nums in rows]
+    klga = airport_runways("KLGA")  # before all_runways(): built lazily, then reused
+    sites = all_runways()
+    assert list(sites) == expected
+    assert [tuple(vars(s).values()) for s in sites] == [tuple(vars(s).values()) for s in expected]
+    assert all(any(k is s for s in sites) for k in klga)
+    assert all(any(w is s for s in sites) for w in runways_within(40.85, -73.88, 5.0))
+
+
 def test_find_runway_accepts_unpadded_and_any_case():
     assert find_runway("KLGA", "4") is find_runway("klga", "04") is find_runway(" KLGA ", " 04 ")
     assert find_runway("KSFO", "01l").runway == "1L"
