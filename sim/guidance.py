@@ -26,8 +26,13 @@ Final (kind FINAL)
     ``speed_ramp_kt_s``). Energy: the total-energy height error (height minus the
     plan's z at the current along-track point, plus the speed above the
     commanded one as height, ``(V^2 - V_cmd^2) / 2g``) sets a drag demand ``D``
-    (0 clean, 1 gear + full flaps, up to 2 = + forward slip and speedbrake),
-    slewed at ``drag_rate_per_s``; low -> flaps come (back) up and speed goes
+    (0 clean, 1 gear + full flaps, up to 2 = + forward slip and speedbrake):
+    ``D = D_i + (e + energy_td_s * de/dt) / energy_range_ft`` (``e`` past a
+    deadband, ``de/dt`` filtered over ``energy_rate_tau_s``), the integral
+    ``D_i`` (time ``energy_ti_s``) held while the flaps lag their command by
+    more than ``energy_hold_flap_lag`` in the direction it would push (no
+    wind-up against a slow actuator); ``D`` slewed at
+    ``drag_rate_per_s``; low -> flaps come (back) up and speed goes
     back toward best glide, high -> slip and/or speedbrake. Flaps and
     retractable gear freeze below ``config_freeze_agl_ft``; the slip is taken out
     below ``slip_off_agl_ft``. A plan without a FINAL leg keeps the aircraft
@@ -141,6 +146,10 @@ class AircraftSettings:
     energy_range_ft: float = 30.0  # energy-height error that moves the drag demand by 1
     drag_rate_per_s: float = 0.25
     energy_ti_s: float = 0.0  # > 0: integral time of the drag demand (finds the drag a plan needs)
+    energy_td_s: float = 0.0  # derivative time: the energy error's rate (filtered) counts this many seconds ahead
+    energy_rate_tau_s: float = 2.0  # filter time constant of that rate
+    #: the integral holds while the flaps lag their command by more than this (norm; 0: never holds)
+    energy_hold_flap_lag: float = 0.0
     #: low on energy with the flaps coming up: speed back toward best glide (True), or hold
     #: the plan's speed (False: where that speed gap is worth a lot of height, an airliner's)
     stretch_to_best_glide: bool = True
@@ -197,9 +206,9 @@ AIRCRAFT_SETTINGS: dict[str, AircraftSettings] = {
     "A320G": AircraftSettings(
         model="A320G",
         gains=Gains(
-            l1_period_s=18.0, l1_min_ft=600.0, bank_lead_s=1.0, max_bank_deg=50.0,
-            roll_kp=2.5, roll_kd=1.0, roll_ki=0.7,
-            beta_kp=2.0, beta_ki=0.5, yaw_kr=1.0,
+            l1_period_s=18.0, l1_min_ft=600.0, bank_lead_s=2.0, max_bank_deg=50.0,
+            roll_kp=5.0, roll_kd=1.0, roll_ki=0.2,
+            beta_kp=2.0, beta_ki=0.5, yaw_kr=1.0, aileron_rudder_ff=0.05,
             pitch_kp=8.0, pitch_kq=6.0, pitch_ki=4.0,
             speed_kp_deg_per_kt=0.8, speed_ki_deg_per_kt_s=0.15, speed_kd_deg_per_kt_s=3.0,
             flare_kp_deg_per_fps=0.6, flare_ki_deg_per_fps_s=0.2, flare_kd_deg_per_fps2=0.5, flare_ff=1.0,
@@ -210,7 +219,9 @@ AIRCRAFT_SETTINGS: dict[str, AircraftSettings] = {
         energy_deadband_ft=30.0,
         energy_range_ft=250.0,
         drag_rate_per_s=0.15,
-        energy_ti_s=15.0,
+        energy_ti_s=25.0,
+        energy_td_s=20.0,
+        energy_hold_flap_lag=0.1,
         stretch_to_best_glide=False,
         speed_ramp_kt_s=3.0,
         gain_schedule_kcas=145.0,  # inner loops tuned at approach speed, softened at best glide
@@ -430,6 +441,7 @@ class Guidance:
         self._n_ail = node("fcs/aileron-cmd-norm")
         self._n_rud = node("fcs/rudder-cmd-norm")
         self._n_flap = node("fcs/flap-cmd-norm")
+        self._n_flap_pos = node("fcs/flap-pos-norm") if session.has_property("fcs/flap-pos-norm") else None
         self._n_gear = node("gear/gear-cmd-norm")
         self._n_sb = node("fcs/speedbrake-cmd-norm")
         self._n_lbrake = node("fcs/left-brake-cmd-norm")
@@ -460,6 +472,8 @@ class Guidance:
         self._vs_dot = 0.0
         self._drag = 0.0
         self._drag_nominal = 0.0
+        self._e_prev: float | None = None
+        self._e_rate = 0.0
         self._planned_final = False
         self._flap_frozen: float | None = None
         self._gear_cmd = 0.0
@@ -701,6 +715,7 @@ class Guidance:
         self._planned_final = planned_final
         self._drag_nominal = 1.0 if planned_final else 0.0
         self._drag = self._drag_nominal
+        self._e_prev, self._e_rate = None, 0.0
         if planned_final:
             self._gear_cmd = 1.0
             self._n_gear.set_double_value(1.0)
@@ -725,12 +740,21 @@ class Guidance:
         """Drag demand from the energy-height error; sets flaps, gear, speedbrake and the
         speed (``va`` is the dirty speed here); returns beta_cmd (rad)."""
         s = self.settings
+        # rate of the energy error (first-order filtered difference), for the derivative term
+        if self._e_prev is None:
+            self._e_prev = h_err
+        self._e_rate += ((h_err - self._e_prev) / dt - self._e_rate) * dt / (s.energy_rate_tau_s + dt)
+        self._e_prev = h_err
         over = h_err - s.energy_deadband_ft if h_err > s.energy_deadband_ft else (
             h_err + s.energy_deadband_ft if h_err < -s.energy_deadband_ft else 0.0)
-        if s.energy_ti_s > 0.0:
+        hold = False
+        if s.energy_hold_flap_lag > 0.0 and self._n_flap_pos is not None:
+            lag = self._n_flap.get_double_value() / s.full_flap_cmd_norm - self._n_flap_pos.get_double_value()
+            hold = (lag > s.energy_hold_flap_lag and over > 0.0) or (lag < -s.energy_hold_flap_lag and over < 0.0)
+        if s.energy_ti_s > 0.0 and not hold:
             self._drag_nominal = _clamp(self._drag_nominal + over / s.energy_range_ft * dt / s.energy_ti_s,
                                         0.0, 2.0)
-        target = _clamp(self._drag_nominal + over / s.energy_range_ft, 0.0, 2.0)
+        target = _clamp(self._drag_nominal + (over + s.energy_td_s * self._e_rate) / s.energy_range_ft, 0.0, 2.0)
         step = s.drag_rate_per_s * dt
         self._drag += _clamp(target - self._drag, -step, step)
         d = self._drag
