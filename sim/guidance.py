@@ -288,7 +288,9 @@ class GuidedPath:
 
     ``n_plan`` points come from the trajectory (zero-length legs dropped); the
     last of them is the threshold. Extension points follow the centreline to
-    the runway end plus 1000 ft at runway elevation.
+    the runway end plus 1000 ft at runway elevation. A plan whose threshold
+    height is not the runway's has the difference taken out of its final leg
+    (linearly in distance): the final then ends on the runway.
     """
 
     def __init__(self, trajectory: Trajectory, centreline: Centreline | None = None, spacing_ft: float = 100.0):
@@ -349,6 +351,13 @@ class GuidedPath:
         self.s_final_start = self.s[self.final_start] if self.final_start is not None else None
         #: kinetic energy height the plan bleeds off on its final (0: flown at approach speed)
         self.final_energy_ft = float(getattr(trajectory, "final_energy_ft", 0.0) or 0.0)
+        #: height the plan arrives above the runway at the threshold (a plan that does not
+        #: quite close); taken out of the final's heights linearly, so the final ends on the runway
+        self.arrival_error_ft = self.z[self.n_plan - 1] - centreline.elevation_ft
+        if self.final_start is not None and abs(self.arrival_error_ft) > 1.0:
+            span = max(self.s_threshold - self.s_final_start, 1.0)
+            for i in range(self.final_start + 1, self.n_plan):
+                self.z[i] -= self.arrival_error_ft * (self.s[i] - self.s_final_start) / span
 
     def project(self, k: int, x: float, y: float, window_ft: float) -> tuple[int, float, float]:
         """Closest segment j in [k, k + window]: (j, a_ft along it, cross-track e_ft + right)."""
@@ -494,8 +503,12 @@ class Guidance:
                        search_ft: float | None = None) -> None:
         """Swap the plan; progress restarts at the nearest segment within ``search_ft`` of its start.
 
+        Without a ``centreline`` the current runway is kept (a replan to the same runway).
+
         Controller integrators and the current mode carry over, so the swap is smooth.
         """
+        if centreline is None and getattr(self, "path", None) is not None:
+            centreline = self.path.centreline  # same runway: keep its elevation and length
         path = GuidedPath(trajectory, centreline)
         self.path = path
         self._k = 0
