@@ -159,6 +159,7 @@ class AircraftSettings:
     gear_commit_agl_ft: float = 500.0  # retractable gear always down below this
     clean_final_gear_agl_ft: float = 600.0  # plan without FINAL: gear down here
     min_final_ft: float = 0.0  # no FINAL in the plan: final mode this far from the threshold
+    threshold_crossing_ft: float = 0.0  # the final is flown to cross the threshold this high (aim point past it)
     flare_min_ft: float = 8.0
     flare_max_ft: float = 40.0
     flare_tau_s: float = 2.5
@@ -230,6 +231,7 @@ AIRCRAFT_SETTINGS: dict[str, AircraftSettings] = {
         gear_commit_agl_ft=1000.0,
         clean_final_gear_agl_ft=1500.0,
         min_final_ft=0.0,
+        threshold_crossing_ft=50.0,  # the airliner's usual 50 ft: touchdown 500-1000 ft past the threshold
         flare_min_ft=25.0,
         flare_max_ft=100.0,
         flare_tau_s=4.0,
@@ -288,12 +290,15 @@ class GuidedPath:
 
     ``n_plan`` points come from the trajectory (zero-length legs dropped); the
     last of them is the threshold. Extension points follow the centreline to
-    the runway end plus 1000 ft at runway elevation. A plan whose threshold
-    height is not the runway's has the difference taken out of its final leg
-    (linearly in distance): the final then ends on the runway.
+    the runway end plus 1000 ft at runway elevation. The final leg is
+    re-referenced to cross the threshold ``threshold_crossing_ft`` above the
+    runway (the difference from the plan's threshold height is taken out of
+    it linearly in distance): a plan that does not quite close still ends on
+    the runway, and a crossing height moves the touchdown past the threshold.
     """
 
-    def __init__(self, trajectory: Trajectory, centreline: Centreline | None = None, spacing_ft: float = 100.0):
+    def __init__(self, trajectory: Trajectory, centreline: Centreline | None = None, spacing_ft: float = 100.0,
+                 threshold_crossing_ft: float = 0.0):
         pts = np.asarray(getattr(trajectory, "points", None), dtype=float)
         kinds = np.asarray(getattr(trajectory, "kinds", None))
         if pts.ndim != 2 or pts.shape[1] != 4 or pts.shape[0] < 2:
@@ -351,9 +356,9 @@ class GuidedPath:
         self.s_final_start = self.s[self.final_start] if self.final_start is not None else None
         #: kinetic energy height the plan bleeds off on its final (0: flown at approach speed)
         self.final_energy_ft = float(getattr(trajectory, "final_energy_ft", 0.0) or 0.0)
-        #: height the plan arrives above the runway at the threshold (a plan that does not
-        #: quite close); taken out of the final's heights linearly, so the final ends on the runway
-        self.arrival_error_ft = self.z[self.n_plan - 1] - centreline.elevation_ft
+        #: height the plan arrives above the runway + threshold_crossing_ft at the threshold (a plan
+        #: that does not quite close); taken out of the final's heights linearly
+        self.arrival_error_ft = self.z[self.n_plan - 1] - centreline.elevation_ft - threshold_crossing_ft
         if self.final_start is not None and abs(self.arrival_error_ft) > 1.0:
             span = max(self.s_threshold - self.s_final_start, 1.0)
             for i in range(self.final_start + 1, self.n_plan):
@@ -509,7 +514,7 @@ class Guidance:
         """
         if centreline is None and getattr(self, "path", None) is not None:
             centreline = self.path.centreline  # same runway: keep its elevation and length
-        path = GuidedPath(trajectory, centreline)
+        path = GuidedPath(trajectory, centreline, threshold_crossing_ft=self.settings.threshold_crossing_ft)
         self.path = path
         self._k = 0
         lat, lon = self._n_lat.get_double_value(), self._n_lon.get_double_value()
