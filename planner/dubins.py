@@ -154,8 +154,109 @@ def candidates(start, goal, radius_ft: float) -> list[DubinsPath]:
 
 def shortest(start, goal, radius_ft: float) -> DubinsPath:
     """The shortest Dubins path from ``start`` to ``goal`` (x_ft, y_ft, heading_deg)."""
-    word, lens = min(_word_lengths(start, goal, radius_ft), key=lambda wl: wl[1][0] + wl[1][1] + wl[1][2])
-    return DubinsPath(word, tuple(map(float, lens)), radius_ft, (float(start[0]), float(start[1]), float(start[2])))
+    word, lens = shortest_lengths(start, goal, radius_ft)
+    return DubinsPath(word, lens, radius_ft, (float(start[0]), float(start[1]), float(start[2])))
+
+
+def shortest_lengths(start, goal, radius_ft: float) -> tuple[str, tuple[float, float, float]]:
+    """``(word, segment lengths)`` of :func:`shortest`, without building the path."""
+    return shortest_from(start, radius_ft)(goal[0], goal[1], goal[2])
+
+
+def shortest_from(start, radius_ft: float):
+    """``lengths_to(x_ft, y_ft, heading_deg) -> (word, segment lengths)`` of the shortest
+    path from ``start`` to that goal, for many goals from one start (the planner's
+    search moves the goal along the extended final thousands of times a second).
+
+    The arithmetic is that of :func:`_word_lengths` followed by ``min`` over the
+    total length (first of equals in ``_word_lengths`` order), inlined and with the
+    start's turning circles computed once: bit for bit the same result, several
+    times cheaper.
+    """
+    if not (math.isfinite(radius_ft) and radius_ft > 0.0):
+        raise ValueError(f"turn radius must be finite and > 0 ft, got {radius_ft!r}")
+    x0, y0, h0 = start
+    r = radius_ft
+    sin, cos, atan2, fmod, hypot, sqrt = math.sin, math.cos, math.atan2, math.fmod, math.hypot, math.sqrt
+    th0 = math.radians(90.0 - h0)
+    rs0, rc0 = r * sin(th0), r * cos(th0)
+    l0x, l0y, r0x, r0y = x0 - rs0, y0 + rc0, x0 + rs0, y0 - rc0
+    four_r2, four_r, two_r, r2 = 4.0 * r * r, 4.0 * r, 2 * r, 2.0 * r
+    top = TWO_PI - _ARC_EPS
+
+    def m(a):  # _mod2pi
+        a = fmod(a, TWO_PI)
+        if a < 0.0:
+            a += TWO_PI
+        return 0.0 if a > top else a
+
+    def ccc(outer, vx, vy, d, cx0, cy0, c1x, c1y, th1, best):
+        """The better LRL/RLR branch than ``best`` (total length), or None (_ccc)."""
+        h = sqrt(max(four_r2 - d * d / 4.0, 0.0))
+        ux, uy = vx / d, vy / d
+        found = None
+        for sgn in (1.0, -1.0):
+            c2x, c2y = cx0 + vx / 2 - sgn * h * uy, cy0 + vy / 2 + sgn * h * ux
+            w1x, w1y = (c2x - cx0) / two_r, (c2y - cy0) / two_r
+            w2x, w2y = (c1x - c2x) / two_r, (c1y - c2y) / two_r
+            if outer == "L":
+                tha, thb = atan2(w1x, -w1y), atan2(-w2x, w2y)
+                a, b, c = m(tha - th0) * r, m(tha - thb) * r, m(th1 - thb) * r
+            else:
+                tha, thb = atan2(-w1x, w1y), atan2(w2x, -w2y)
+                a, b, c = m(th0 - tha) * r, m(thb - tha) * r, m(thb - th1) * r
+            if a + b + c < best:
+                best, found = a + b + c, (a, b, c)
+        return found
+
+    def lengths_to(x1, y1, h1):
+        th1 = math.radians(90.0 - h1)
+        rs1, rc1 = r * sin(th1), r * cos(th1)
+        l1x, l1y, r1x, r1y = x1 - rs1, y1 + rc1, x1 + rs1, y1 - rc1
+        # LSL
+        vllx, vlly = l1x - l0x, l1y - l0y
+        d_ll = hypot(vllx, vlly)
+        ths = atan2(vlly, vllx) if d_ll > 1e-9 else th1
+        word, a, b, c = "LSL", m(ths - th0) * r, d_ll, m(th1 - ths) * r
+        best = a + b + c
+        # RSR
+        vrrx, vrry = r1x - r0x, r1y - r0y
+        d_rr = hypot(vrrx, vrry)
+        ths = atan2(vrry, vrrx) if d_rr > 1e-9 else th1
+        a2, c2 = m(th0 - ths) * r, m(ths - th1) * r
+        if a2 + d_rr + c2 < best:
+            word, a, b, c, best = "RSR", a2, d_rr, c2, a2 + d_rr + c2
+        # LSR
+        vx, vy = r1x - l0x, r1y - l0y
+        d2 = vx * vx + vy * vy
+        if not d2 < four_r2:
+            sl = sqrt(max(d2 - four_r2, 0.0))
+            ths = atan2(vy, vx) + atan2(r2, sl)
+            a2, c2 = m(ths - th0) * r, m(ths - th1) * r
+            if a2 + sl + c2 < best:
+                word, a, b, c, best = "LSR", a2, sl, c2, a2 + sl + c2
+        # RSL
+        vx, vy = l1x - r0x, l1y - r0y
+        d2 = vx * vx + vy * vy
+        if not d2 < four_r2:
+            sl = sqrt(max(d2 - four_r2, 0.0))
+            ths = atan2(vy, vx) - atan2(r2, sl)
+            a2, c2 = m(th0 - ths) * r, m(th1 - ths) * r
+            if a2 + sl + c2 < best:
+                word, a, b, c, best = "RSL", a2, sl, c2, a2 + sl + c2
+        # LRL, RLR: only when the turning circles are within 4R
+        if not (d_ll > four_r or d_ll < 1e-12):
+            found = ccc("L", vllx, vlly, d_ll, l0x, l0y, l1x, l1y, th1, best)
+            if found is not None:
+                word, (a, b, c) = "LRL", found
+                best = a + b + c
+        if not (d_rr > four_r or d_rr < 1e-12):
+            found = ccc("R", vrrx, vrry, d_rr, r0x, r0y, r1x, r1y, th1, best)
+            if found is not None:
+                word, (a, b, c) = "RLR", found
+        return word, (float(a), float(b), float(c))
+
+    return lengths_to
 
 
 def advance(x: float, y: float, th: float, letter: str, s: float, r: float):

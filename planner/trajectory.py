@@ -20,7 +20,8 @@ needs and is flown at a shallower geometric slope while the speed bleeds off
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 from scipy.optimize import brentq
@@ -58,8 +59,16 @@ class PlannedPath:
     bank_deg: float
     radius_ft: float
     dubins: dubins.DubinsPath
-    trajectory: Trajectory
     evaluations: int  # Dubins solves spent on the search
+    #: what :attr:`trajectory` is sampled from: start x, y, z, heading, legs, final energy
+    _legs: tuple = field(repr=False)
+
+    @cached_property
+    def trajectory(self) -> Trajectory:
+        """The discretised path, sampled on first use (most candidates of a replan
+        are never looked at point by point) and kept."""
+        x, y, z, heading, legs, energy = self._legs
+        return sample_legs(x, y, z, heading, legs, self.radius_ft, self.bank_deg, energy)
 
 
 def _height_loss_ft(path: dubins.DubinsPath, g_turn: float, g_straight: float) -> float:
@@ -95,19 +104,28 @@ def plan_path(
     spiral_cost_ft = 2.0 * math.pi * radius / g_turn
     ux, uy = math.sin(math.radians(threshold.heading_deg)), math.cos(math.radians(threshold.heading_deg))
     start_xyh = (start.x_ft, start.y_ft, start.heading_deg)
+    start_t = (float(start.x_ft), float(start.y_ft), float(start.heading_deg))
+    lengths_to = dubins.shortest_from(start_xyh, radius)
     height_ft = start.z_ft - threshold.z_ft
     e_min_ft = g_dirty * final_energy_ft  # final length that only bleeds the speed off
     evaluations = 0
+    solved: dict[float, tuple[float, dubins.DubinsPath]] = {}
 
     def solve(u_ft: float) -> tuple[float, dubins.DubinsPath]:
         """Height left at the threshold with no spiral, and the Dubins part, for a
         final ``u`` longer than ``e_min`` (with no energy budget, ``u`` is ``e``)."""
         nonlocal evaluations
+        hit = solved.get(u_ft)
+        if hit is not None:  # Brent's root, the grid scan and every spiral count revisit points
+            return hit
         evaluations += 1
         e_ft = e_min_ft + u_ft
         goal = (threshold.x_ft - e_ft * ux, threshold.y_ft - e_ft * uy, threshold.heading_deg)
-        path = dubins.shortest(start_xyh, goal, radius)
-        return height_ft - _height_loss_ft(path, g_turn, g0) - u_ft / g_dirty, path
+        word, (a, b, c) = lengths_to(*goal)
+        # _height_loss_ft of the path, the same sums in the same order
+        loss = (a + c) / g_turn + b / g0 if word[1] == "S" else (a + b + c) / g_turn + 0 / g0
+        out = solved[u_ft] = height_ft - loss - u_ft / g_dirty, dubins.DubinsPath(word, (a, b, c), radius, start_t)
+        return out
 
     def build(path, n_spiral, direction, u_ft, **kw):
         return _build(start, threshold, path, n_spiral, direction, e_min_ft + u_ft, u_ft / g_dirty,
@@ -220,31 +238,75 @@ def _build(start, threshold, path, n_spiral, direction, e_ft, final_drop_ft, g_t
         legs.append((direction, n_spiral * 2.0 * math.pi * r, SPIRAL, 1.0 / g_turn))
     if e_ft > 0.0:
         legs.append(("S", e_ft, FINAL, final_drop_ft / e_ft))
-
-    x, y = start.x_ft, start.y_ft
-    th = dubins.heading_to_math_rad(start.heading_deg)
-    z = start.z_ft
-    xs, ys, zs, banks, kinds = [np.array([x])], [np.array([y])], [np.array([z])], [], []
-    for letter, length, kind, sink_per_ft in legs:
-        n = max(1, math.ceil(length / MAX_STEP_FT - 1e-9))
-        px, py, pth = dubins.sample_segment(x, y, th, letter, length, r, n)
-        s = np.linspace(0.0, length, n + 1)
-        xs.append(px[1:]); ys.append(py[1:]); zs.append(z - s[1:] * sink_per_ft)
-        signed = 0.0 if letter == "S" else (bank_deg if letter == "R" else -bank_deg)
-        banks.append(np.full(n, signed)); kinds.append(np.full(n, kind))
-        x, y, th, z = float(px[-1]), float(py[-1]), float(pth[-1]), float(z - length * sink_per_ft)
-    if banks:
-        banks.insert(0, banks[0][:1]); kinds.insert(0, kinds[0][:1])
-    else:  # start already on the threshold pose
-        banks, kinds = [np.zeros(1)], [np.full(1, FINAL)]
-    points = np.column_stack([np.concatenate(xs), np.concatenate(ys), np.concatenate(zs),
-                              np.concatenate(banks)])
-    traj = Trajectory(points=points, kinds=np.concatenate(kinds).astype(np.int8),
-                      final_energy_ft=final_energy_ft if e_ft > 0.0 else 0.0)
     total = sum(leg[1] for leg in legs)
     return PlannedPath(
         reachable=reachable, arrival_error_ft=float(arrival_error_ft), deficit_ft=float(deficit_ft),
         length_ft=float(total), turns=path.turns + n_spiral, spiral_turns=n_spiral,
         spiral_direction=direction, extension_ft=float(e_ft), bank_deg=bank_deg, radius_ft=r,
-        dubins=path, trajectory=traj, evaluations=evaluations,
+        dubins=path, evaluations=evaluations,
+        _legs=(start.x_ft, start.y_ft, start.z_ft, start.heading_deg, tuple(legs),
+               final_energy_ft if e_ft > 0.0 else 0.0),
     )
+
+
+def sample_legs(x0: float, y0: float, z0: float, heading_deg: float, legs, radius_ft: float, bank_deg: float,
+                final_energy_ft: float = 0.0) -> Trajectory:
+    """The trajectory of ``legs`` (letter, length_ft, kind, height loss per ft) flown
+    from ``(x0, y0, z0)`` on ``heading_deg``: each leg in ``ceil(length / MAX_STEP_FT)``
+    equal steps, exact arcs of ``radius_ft``, all legs sampled in one vectorised pass.
+
+    The arithmetic is that of ``dubins.sample_segment`` leg by leg (``s = i * step``,
+    the last point of a leg at exactly its length), so the points are those of the
+    leg-by-leg construction.
+    """
+    r = radius_ft
+    if not legs:  # start already on the threshold pose
+        return Trajectory(points=np.array([[x0, y0, z0, 0.0]]), kinds=np.full(1, FINAL, dtype=np.int8),
+                          final_energy_ft=final_energy_ft)
+    # Leg by leg (scalars): the step count and the constants of its points. A point
+    # s ft into a leg is x = px + sg * r * sin(th + sg * s / r) + s * ux (and y alike),
+    # with (px, py) the arc centre and sg = +-1 on an arc (u = 0), and the leg's start
+    # and sg = 0 on a straight: the same operations as dubins.sample_segment.
+    ns, lengths, rows = [], [], []
+    x, y, z = x0, y0, z0
+    th = math.radians(90.0 - heading_deg)
+    sin, cos = math.sin, math.cos
+    for letter, length, kind, sink_per_ft in legs:
+        n = max(1, math.ceil(length / MAX_STEP_FT - 1e-9))
+        ns.append(n)
+        lengths.append(length)
+        if letter == "S":
+            c, s_ = cos(th), sin(th)
+            rows.append((length / n, z, sink_per_ft, 0.0, x, y, c, s_, th, 0.0, kind))
+            x, y = x + length * c, y + length * s_
+        elif letter == "L":
+            cx, cy = x - r * sin(th), y + r * cos(th)
+            rows.append((length / n, z, sink_per_ft, -bank_deg, cx, cy, 0.0, 0.0, th, 1.0, kind))
+            th = th + length / r
+            x, y = cx + r * sin(th), cy - r * cos(th)
+        else:
+            cx, cy = x + r * sin(th), y - r * cos(th)
+            rows.append((length / n, z, sink_per_ft, bank_deg, cx, cy, 0.0, 0.0, th, -1.0, kind))
+            th = th - length / r
+            x, y = cx - r * sin(th), cy + r * cos(th)
+        z = z - length * sink_per_ft
+    counts = np.array(ns)
+    total = int(counts.sum())
+    ends = np.cumsum(counts)  # one past each leg's last point (indices after the first point)
+    leg = np.repeat(np.arange(len(ns)), counts)
+    step, zl, sink, bank, px, py, ux, uy, thl, sg, kind = np.array(rows)[leg].T
+    i = np.arange(1, total + 1, dtype=float)
+    i -= (ends - counts)[leg]  # 1..n within each leg
+    s = i * step
+    s[ends - 1] = lengths  # as np.linspace: a leg's last point at exactly its length
+    points = np.empty((total + 1, 4))
+    points[0] = x0, y0, z0, rows[0][3]
+    ths = thl + sg * (s / r)  # th + s/r (L), th - s/r (R), th (S)
+    points[1:, 0] = px + sg * (r * np.sin(ths)) + s * ux  # L: cx + r sin, R: cx - r sin, S: x + s cos
+    points[1:, 1] = py - sg * (r * np.cos(ths)) + s * uy  # L: cy - r cos, R: cy + r cos, S: y + s sin
+    points[1:, 2] = zl - s * sink
+    points[1:, 3] = bank
+    out_kinds = np.empty(total + 1, dtype=np.int8)
+    out_kinds[0] = rows[0][10]
+    out_kinds[1:] = kind
+    return Trajectory(points=points, kinds=out_kinds, final_energy_ft=final_energy_ft)
