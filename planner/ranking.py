@@ -23,17 +23,24 @@ METRICS: dict[str, bool] = {
 
 def safety_metrics(traj: Trajectory, threshold_xyz_ft: Sequence[float], turns: int,
                    extension_ft: float) -> dict[str, float]:
-    """The six raw metrics of one trajectory; heights are above the threshold."""
+    """The six raw metrics of one trajectory; heights are above the threshold.
+
+    Means are sums over the point count and the length sums the chord norms,
+    summed in the same order as ``np.mean`` and ``np.linalg.norm`` do, in fewer
+    passes (this runs for every reachable candidate of every replan).
+    """
     pts = traj.points
     tx, ty, tz = threshold_xyz_ft
-    height = np.maximum(pts[:, 2] - tz, HEIGHT_FLOOR_FT)
-    dist = np.sqrt((pts[:, 0] - tx) ** 2 + (pts[:, 1] - ty) ** 2 + (pts[:, 2] - tz) ** 2)
+    n = len(pts)
+    dz = pts[:, 2] - tz
+    chords = np.diff(pts[:, :3], axis=0)
+    chords *= chords
     return {
-        "avg_altitude_ft": float(np.mean(pts[:, 2] - tz)),
-        "avg_distance_ft": float(np.mean(dist)),
-        "avg_bank_over_height": float(np.mean(np.abs(pts[:, 3]) / height)),
+        "avg_altitude_ft": float(dz.sum() / n),
+        "avg_distance_ft": float(np.sqrt((pts[:, 0] - tx) ** 2 + (pts[:, 1] - ty) ** 2 + dz * dz).sum() / n),
+        "avg_bank_over_height": float((np.abs(pts[:, 3]) / np.maximum(dz, HEIGHT_FLOOR_FT)).sum() / n),
         "turns": float(turns),
-        "length_ft": float(np.sum(np.linalg.norm(np.diff(pts[:, :3], axis=0), axis=1))),
+        "length_ft": float(np.sqrt(chords.sum(axis=1)).sum()),
         "extension_ft": float(extension_ft),
     }
 

@@ -267,46 +267,47 @@ def sample_legs(x0: float, y0: float, z0: float, heading_deg: float, legs, radiu
     # s ft into a leg is x = px + sg * r * sin(th + sg * s / r) + s * ux (and y alike),
     # with (px, py) the arc centre and sg = +-1 on an arc (u = 0), and the leg's start
     # and sg = 0 on a straight: the same operations as dubins.sample_segment.
-    ns, lengths, rows = [], [], []
+    ns, ends, lengths, rows = [], [], [], []
     x, y, z = x0, y0, z0
     th = math.radians(90.0 - heading_deg)
     sin, cos = math.sin, math.cos
+    total = 0  # points after the first
     for letter, length, kind, sink_per_ft in legs:
         n = max(1, math.ceil(length / MAX_STEP_FT - 1e-9))
         ns.append(n)
         lengths.append(length)
         if letter == "S":
             c, s_ = cos(th), sin(th)
-            rows.append((length / n, z, sink_per_ft, 0.0, x, y, c, s_, th, 0.0, kind))
+            rows.append((total, length / n, z, sink_per_ft, 0.0, x, y, c, s_, th, 0.0, kind))
             x, y = x + length * c, y + length * s_
         elif letter == "L":
             cx, cy = x - r * sin(th), y + r * cos(th)
-            rows.append((length / n, z, sink_per_ft, -bank_deg, cx, cy, 0.0, 0.0, th, 1.0, kind))
+            rows.append((total, length / n, z, sink_per_ft, -bank_deg, cx, cy, 0.0, 0.0, th, 1.0, kind))
             th = th + length / r
             x, y = cx + r * sin(th), cy - r * cos(th)
         else:
             cx, cy = x + r * sin(th), y - r * cos(th)
-            rows.append((length / n, z, sink_per_ft, bank_deg, cx, cy, 0.0, 0.0, th, -1.0, kind))
+            rows.append((total, length / n, z, sink_per_ft, bank_deg, cx, cy, 0.0, 0.0, th, -1.0, kind))
             th = th - length / r
             x, y = cx - r * sin(th), cy + r * cos(th)
         z = z - length * sink_per_ft
-    counts = np.array(ns)
-    total = int(counts.sum())
-    ends = np.cumsum(counts)  # one past each leg's last point (indices after the first point)
-    leg = np.repeat(np.arange(len(ns)), counts)
-    step, zl, sink, bank, px, py, ux, uy, thl, sg, kind = np.array(rows)[leg].T
-    i = np.arange(1, total + 1, dtype=float)
-    i -= (ends - counts)[leg]  # 1..n within each leg
-    s = i * step
-    s[ends - 1] = lengths  # as np.linspace: a leg's last point at exactly its length
+        total += n
+        ends.append(total)
+    first, step, zl, sink, bank, px, py, ux, uy, thl, sg, kind = np.repeat(np.array(rows).T, ns, axis=1)
+    s = np.arange(1, total + 1, dtype=float)
+    s -= first  # 1..n within each leg
+    s *= step
+    s[np.array(ends) - 1] = lengths  # as np.linspace: a leg's last point at exactly its length
     points = np.empty((total + 1, 4))
-    points[0] = x0, y0, z0, rows[0][3]
-    ths = thl + sg * (s / r)  # th + s/r (L), th - s/r (R), th (S)
+    points[0] = x0, y0, z0, rows[0][4]
+    ths = s / r
+    ths *= sg
+    ths += thl  # th + s/r (L), th - s/r (R), th (S)
     points[1:, 0] = px + sg * (r * np.sin(ths)) + s * ux  # L: cx + r sin, R: cx - r sin, S: x + s cos
     points[1:, 1] = py - sg * (r * np.cos(ths)) + s * uy  # L: cy - r cos, R: cy + r cos, S: y + s sin
     points[1:, 2] = zl - s * sink
     points[1:, 3] = bank
     out_kinds = np.empty(total + 1, dtype=np.int8)
-    out_kinds[0] = rows[0][10]
+    out_kinds[0] = rows[0][11]
     out_kinds[1:] = kind
     return Trajectory(points=points, kinds=out_kinds, final_energy_ft=final_energy_ft)

@@ -173,3 +173,43 @@ def test_bad_radius():
         dubins.shortest((0, 0, 0), (1, 1, 0), 0.0)
     with pytest.raises(ValueError, match="turn radius"):
         dubins.shortest((0, 0, 0), (1, 1, 0), float("nan"))
+
+
+# ---------- the fast path is the reference, bit for bit
+
+def _reference_shortest(start, goal, r):
+    word, lens = min(dubins._word_lengths(start, goal, r), key=lambda wl: wl[1][0] + wl[1][1] + wl[1][2])
+    return word, tuple(map(float, lens))
+
+
+near_goal = st.tuples(st.floats(0, 5), st.floats(0, 359.999), st.floats(0, 359.999))
+
+
+@settings(max_examples=1500, deadline=None)
+@given(poses, poses, near_goal, st.booleans(), st.floats(300, 12000))
+def test_shortest_from_is_bit_identical_to_min_over_all_words(start, far, near, use_near, r):
+    """``shortest_from`` / ``shortest_lengths`` (inlined, start circles once) return
+    exactly what ``min`` over ``_word_lengths`` returns, CCC cases included."""
+    if use_near:  # within 5 R, any heading: where the CCC words and the 2R limit live
+        frac, bearing, heading = near
+        goal = (start[0] + frac * r * math.sin(math.radians(bearing)),
+                start[1] + frac * r * math.cos(math.radians(bearing)), heading)
+    else:
+        goal = far
+    expected = _reference_shortest(start, goal, r)
+    assert dubins.shortest_lengths(start, goal, r) == expected
+    assert dubins.shortest_from(start, r)(*goal) == expected
+    p = dubins.shortest(start, goal, r)
+    assert (p.word, p.lengths_ft) == expected
+
+
+@pytest.mark.parametrize("goal", [(100, 200, 44), (100, 200, 224), (4000, 4000, 90), (8000, 200, 44),
+                                  (100 + 1e-10, 200, 44), (0, 0, 0)])
+def test_shortest_from_degenerate_cases_match_reference(goal):
+    start, r = (100, 200, 44), 4000.0
+    assert dubins.shortest_lengths(start, goal, r) == _reference_shortest(start, goal, r)
+
+
+def test_shortest_from_bad_radius():
+    with pytest.raises(ValueError, match="turn radius"):
+        dubins.shortest_from((0, 0, 0), -1.0)

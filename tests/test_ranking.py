@@ -46,3 +46,28 @@ def test_rank_is_a_permutation_and_normalised_in_unit_range(values):
         assert all(0.0 <= x <= 1.0 + 1e-12 for x in row.values())
     by_rank = [utilities[ranks.index(r)] for r in range(1, len(rows) + 1)]
     assert by_rank == sorted(by_rank, reverse=True)
+
+
+def _reference_metrics(traj, threshold_xyz_ft, turns, extension_ft):
+    """The metrics as first written (np.mean, np.linalg.norm)."""
+    pts = traj.points
+    tx, ty, tz = threshold_xyz_ft
+    height = np.maximum(pts[:, 2] - tz, HEIGHT_FLOOR_FT)
+    dist = np.sqrt((pts[:, 0] - tx) ** 2 + (pts[:, 1] - ty) ** 2 + (pts[:, 2] - tz) ** 2)
+    return {
+        "avg_altitude_ft": float(np.mean(pts[:, 2] - tz)),
+        "avg_distance_ft": float(np.mean(dist)),
+        "avg_bank_over_height": float(np.mean(np.abs(pts[:, 3]) / height)),
+        "turns": float(turns),
+        "length_ft": float(np.sum(np.linalg.norm(np.diff(pts[:, :3], axis=0), axis=1))),
+        "extension_ft": float(extension_ft),
+    }
+
+
+@given(st.integers(1, 1500), st.integers(0, 2**32 - 1))
+def test_metrics_equal_the_reference_formulas_exactly(n, seed):
+    rng = np.random.default_rng(seed)
+    pts = np.cumsum(rng.normal(size=(n, 4)) * [100.0, 100.0, 20.0, 10.0], axis=0)
+    traj = Trajectory(points=pts, kinds=np.full(n, TURN))
+    thr = tuple(rng.uniform(-1000, 1000, 3))
+    assert safety_metrics(traj, thr, 3, 1234.5) == _reference_metrics(traj, thr, 3, 1234.5)

@@ -65,11 +65,13 @@ def assert_no_exact_solution(p, start, thr, model):
     g_turn, g0, gd = model.glide_ratio(p.bank_deg), model.glide_ratio(0), model.glide_ratio(0, "dirty")
     ux, uy = math.sin(math.radians(thr.heading_deg)), math.cos(math.radians(thr.heading_deg))
     cost = 2 * math.pi * p.radius_ft / g_turn
+    e_min = gd * p.trajectory.final_energy_ft  # with an energy budget the final is at least this long
     left = []
-    for e in np.arange(0.0, 30 * 6076.0, 25.0):
+    for u in np.arange(0.0, 30 * 6076.0, 25.0):
+        e = e_min + u
         d = dubins.shortest((start.x_ft, start.y_ft, start.heading_deg),
                             (thr.x_ft - e * ux, thr.y_ft - e * uy, thr.heading_deg), p.radius_ft)
-        left.append(start.z_ft - thr.z_ft - d.turn_length_ft / g_turn - d.straight_length_ft / g0 - e / gd)
+        left.append(start.z_ft - thr.z_ft - d.turn_length_ft / g_turn - d.straight_length_ft / g0 - u / gd)
     left = np.array(left)
     for n in range(int(left[0] // cost) + 1):
         f = left - n * cost
@@ -213,3 +215,53 @@ def test_final_energy_extends_reach_and_lengthens_final():
     assert not p.reachable and p.deficit_ft == pytest.approx(50.0, abs=1e-6)
     with pytest.raises(ValueError, match="final_energy_ft"):
         plan_path(start, thr, A320, 30, 210, final_energy_ft=-1.0)
+
+
+# ---------------------------------------------------------------- lazy, vectorised sampling
+def _reference_points(p, start):
+    """The trajectory built leg by leg with ``dubins.sample_segment`` (the first
+    construction); the vectorised sampler must give the very same points."""
+    x, y, z, heading, legs, energy = p._legs
+    assert (x, y, z, heading) == (start.x_ft, start.y_ft, start.z_ft, start.heading_deg)
+    th = dubins.heading_to_math_rad(heading)
+    xs, ys, zs, banks, kinds = [np.array([x])], [np.array([y])], [np.array([z])], [], []
+    for letter, length, kind, sink_per_ft in legs:
+        n = max(1, math.ceil(length / MAX_STEP_FT - 1e-9))
+        px, py, pth = dubins.sample_segment(x, y, th, letter, length, p.radius_ft, n)
+        s = np.linspace(0.0, length, n + 1)
+        xs.append(px[1:]); ys.append(py[1:]); zs.append(z - s[1:] * sink_per_ft)
+        signed = 0.0 if letter == "S" else (p.bank_deg if letter == "R" else -p.bank_deg)
+        banks.append(np.full(n, signed)); kinds.append(np.full(n, kind))
+        x, y, th, z = float(px[-1]), float(py[-1]), float(pth[-1]), float(z - length * sink_per_ft)
+    if banks:
+        banks.insert(0, banks[0][:1]); kinds.insert(0, kinds[0][:1])
+    else:
+        banks, kinds = [np.zeros(1)], [np.full(1, FINAL)]
+    points = np.column_stack([np.concatenate(xs), np.concatenate(ys), np.concatenate(zs), np.concatenate(banks)])
+    return points, np.concatenate(kinds).astype(np.int8)
+
+
+@settings(max_examples=400, deadline=None)
+@given(poses, st.floats(5, 60), st.floats(120, 260), st.floats(0, 359.99), st.sampled_from(["auto", "left", "right"]),
+       st.sampled_from([0.0, 1179.4]), st.sampled_from(["exact", "linear"]))
+def test_lazy_vectorised_trajectory_equals_leg_by_leg_construction(pose, bank, speed, rwy_heading, spiral, energy,
+                                                                    search):
+    x, y, h, z = pose
+    thr = Pose(0.0, 0.0, 20.0, rwy_heading)
+    start = Pose(x, y, 20.0 + z, h)
+    p = plan_path(start, thr, A320, bank, speed, spiral=spiral, final_energy_ft=energy, search=search)
+    assert "trajectory" not in vars(p)  # not sampled until asked for
+    traj = p.trajectory
+    assert p.trajectory is traj  # sampled once
+    points, kinds = _reference_points(p, start)
+    np.testing.assert_allclose(traj.points, points, rtol=0, atol=1e-9)  # identical up to round-off
+    assert np.array_equal(traj.kinds, kinds) and traj.kinds.dtype == np.int8
+    assert traj.final_energy_ft == (energy if p.extension_ft > 0.0 else 0.0)
+    assert p.length_ft == pytest.approx(sum(leg[1] for leg in p._legs[4]), abs=0.0)
+
+
+def test_trajectory_of_a_start_on_the_threshold_is_one_point():
+    thr = Pose(0.0, 0.0, 20.0, 90.0)
+    p = plan_path(thr, thr, A320, 30, 210)
+    assert p.reachable and p.length_ft == 0.0
+    assert p.trajectory.points.tolist() == [[0.0, 0.0, 20.0, 0.0]] and p.trajectory.kinds.tolist() == [FINAL]
