@@ -45,7 +45,7 @@ EXTRA_DRAG_PROPERTY = "aero/extra-drag-cd"
 #: calibrated airspeed is off the target by more than this, or whose bank moved
 #: more than STEADY_BANK_DEG since the previous sample, restarts its window.
 STEADY_SPEED_KT = 4.0
-STEADY_BANK_DEG = 3.0
+STEADY_BANK_DEG = 5.0
 #: ... and samples of the first seconds after the engines quit are not fed at all:
 #: the speed is still settling onto best glide (a drift of 0.25 kt/s at 220 kt frees
 #: 5 ft/s of energy height, a sixth of the sink rate, read as a better glide). At
