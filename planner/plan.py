@@ -100,11 +100,13 @@ def plan_from_pose(
     *,
     search: str = "exact",
     final_energy_ft: float = 0.0,
+    min_final_height_ft: float = 0.0,
 ) -> PlanSet:
     """Plan to every (site, bank), rank the reachable ones (rank 1 = best).
 
-    ``final_energy_ft``: kinetic energy height bled off on the final (see
-    ``planner.trajectory``; 0 is the paper's model).
+    ``final_energy_ft``: kinetic energy height bled off on the final;
+    ``min_final_height_ft``: least height of the final's start above the threshold
+    (see ``planner.trajectory``; 0 and 0 are the paper's model).
     """
     t0 = time.perf_counter()
     banks = [check_bank_deg(b) for b in banks_deg]
@@ -114,7 +116,7 @@ def plan_from_pose(
     for site, pose in targets:
         for bank in banks:
             path = plan_path(start, pose, model, bank, airspeed_kt, search=search,
-                             final_energy_ft=final_energy_ft)
+                             final_energy_ft=final_energy_ft, min_final_height_ft=min_final_height_ft)
             raw.append(Candidate(site=site, bank_deg=bank, threshold=pose, path=path))
     reachable = [c for c in raw if c.reachable]
     metrics = [safety_metrics(c.path.trajectory, (c.threshold.x_ft, c.threshold.y_ft, c.threshold.z_ft),
@@ -139,6 +141,7 @@ def plan(
     frame: LocalFrame | None = None,
     search: str = "exact",
     final_energy_ft: float = 0.0,
+    min_final_height_ft: float = 0.0,
 ) -> PlanSet:
     """Plan from a geodetic state; the frame defaults to one centred on the start."""
     t0 = time.perf_counter()
@@ -147,6 +150,7 @@ def plan(
     frame = frame or LocalFrame(state.lat_deg, state.lon_deg, 0.0)
     targets = [(s, site_pose(frame, s)) for s in sites]
     result = plan_from_pose(frame, start_pose(frame, state), targets, model, banks_deg,
-                            state.airspeed_kt, search=search, final_energy_ft=final_energy_ft)
+                            state.airspeed_kt, search=search, final_energy_ft=final_energy_ft,
+                            min_final_height_ft=min_final_height_ft)
     elapsed_ms = (time.perf_counter() - t0) * 1e3
     return PlanSet(result.frame, result.start, result.candidates, elapsed_ms)

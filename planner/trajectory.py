@@ -16,6 +16,10 @@ ft, so the final is ``g_dirty * final_energy_ft`` longer than its height alone
 needs and is flown at a shallower geometric slope while the speed bleeds off
 (kinetic energy linear in distance). ``e`` is then at least
 ``g_dirty * final_energy_ft``: the speed is never traded for height.
+
+A least final-start height (``min_final_height_ft``, off by default) keeps the
+last turn from ending just above the ground: the final must lose at least that
+much height, so it is at least ``g_dirty * min_final_height_ft`` longer still.
 """
 from __future__ import annotations
 
@@ -85,14 +89,18 @@ def plan_path(
     search: str = "exact",
     spiral: str = "auto",
     final_energy_ft: float = 0.0,
+    min_final_height_ft: float = 0.0,
 ) -> PlannedPath:
     """Plan from ``start`` to a landing ``threshold`` (its z is the runway elevation).
 
     ``airspeed_kt`` is the true airspeed flown in the turns (it sets the radius);
-    ``final_energy_ft`` the kinetic energy height released on the final (module doc).
+    ``final_energy_ft`` the kinetic energy height released on the final (module doc);
+    ``min_final_height_ft`` the least height above the threshold at which the final
+    may start (0: the paper; a plan that can only turn onto it lower is unreachable).
     """
     bank_deg = check_bank_deg(bank_deg)
     final_energy_ft = check_final_energy_ft(final_energy_ft)
+    min_final_height_ft = check_min_final_height_ft(min_final_height_ft)
     if search not in SEARCHES:
         raise ValueError(f"search must be one of {SEARCHES}, got {search!r}")
     if spiral not in SPIRAL_DIRECTIONS:
@@ -108,26 +116,30 @@ def plan_path(
     lengths_to = dubins.shortest_from(start_xyh, radius)
     height_ft = start.z_ft - threshold.z_ft
     e_min_ft = g_dirty * final_energy_ft  # final length that only bleeds the speed off
+    u_min_ft = g_dirty * min_final_height_ft  # final length that loses the least final height
     evaluations = 0
     solved: dict[float, tuple[float, dubins.DubinsPath]] = {}
 
-    def solve(u_ft: float) -> tuple[float, dubins.DubinsPath]:
+    def solve(w_ft: float) -> tuple[float, dubins.DubinsPath]:
         """Height left at the threshold with no spiral, and the Dubins part, for a
-        final ``u`` longer than ``e_min`` (with no energy budget, ``u`` is ``e``)."""
+        final ``w`` longer than its shortest, ``e_min + u_min`` (with no energy budget
+        and no least final height, ``w`` is ``e``)."""
         nonlocal evaluations
-        hit = solved.get(u_ft)
+        hit = solved.get(w_ft)
         if hit is not None:  # Brent's root, the grid scan and every spiral count revisit points
             return hit
         evaluations += 1
+        u_ft = u_min_ft + w_ft  # final length that loses height
         e_ft = e_min_ft + u_ft
         goal = (threshold.x_ft - e_ft * ux, threshold.y_ft - e_ft * uy, threshold.heading_deg)
         word, (a, b, c) = lengths_to(*goal)
         # _height_loss_ft of the path, the same sums in the same order
         loss = (a + c) / g_turn + b / g0 if word[1] == "S" else (a + b + c) / g_turn + 0 / g0
-        out = solved[u_ft] = height_ft - loss - u_ft / g_dirty, dubins.DubinsPath(word, (a, b, c), radius, start_t)
+        out = solved[w_ft] = height_ft - loss - u_ft / g_dirty, dubins.DubinsPath(word, (a, b, c), radius, start_t)
         return out
 
-    def build(path, n_spiral, direction, u_ft, **kw):
+    def build(path, n_spiral, direction, w_ft, **kw):
+        u_ft = u_min_ft + w_ft
         return _build(start, threshold, path, n_spiral, direction, e_min_ft + u_ft, u_ft / g_dirty,
                       g_turn, g0, bank_deg, final_energy_ft, evaluations=evaluations, **kw)
 
@@ -166,6 +178,14 @@ def check_final_energy_ft(value: float) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
             or not 0.0 <= value <= 20000.0:
         raise ValueError(f"final_energy_ft must be a finite number in [0, 20000] ft, got {value!r}")
+    return float(value) if value >= 1e-3 else 0.0  # below a thousandth of a foot: none
+
+
+def check_min_final_height_ft(value: float) -> float:
+    """Validate a least final-start height (ft above the threshold, >= 0)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
+            or not 0.0 <= value <= 5000.0:
+        raise ValueError(f"min_final_height_ft must be a finite number in [0, 5000] ft, got {value!r}")
     return float(value) if value >= 1e-3 else 0.0  # below a thousandth of a foot: none
 
 

@@ -184,7 +184,8 @@ class ClosedLoop:
         airspeed = planning_tas_kt(self.profile.best_glide_kt, max(start.z_ft, 0.0))
         self.log.replans += 1
         return plan_from_pose(self.frame, start, self.targets, self.model, self.scenario.banks_deg, airspeed,
-                              final_energy_ft=self._final_energy_ft)
+                              final_energy_ft=self._final_energy_ft,
+                              min_final_height_ft=self.scenario.min_final_agl_ft)
 
     def _event(self, t_s: float, kind: str, text: str) -> None:
         self.log.events.append(LoopEvent(t_s, kind, text))

@@ -44,6 +44,7 @@ value is reported as ``FILE: section.key: what was wrong (what is allowed)``.
     replan_period_s = 1.0
     switch_margin = 0.1                # keep the current plan while within this utility of the best
     final_energy = true                # budget the speed bled off on the final (false: the paper's model)
+    min_final_agl_ft = 300             # the final starts at least this high above the runway (0: the paper)
     [estimator]
     eta_s = 4.0
     omega_s = 10.0
@@ -77,7 +78,7 @@ _SECTIONS: dict[str, set[str]] = {
     "sensors": {"rate_hz", "noise", "seed", "airspeed_sd_kt", "alt_sd_ft", "alt_quantum_ft", "dropout_prob"},
     "sites": {"airports", "runways", "file"},
     "planning": {"g0_prior", "dirty_g", "banks_deg", "refine", "replan", "replan_period_s", "switch_margin",
-                 "final_energy"},
+                 "final_energy", "min_final_agl_ft"},
     "estimator": {"eta_s", "omega_s", "sigma", "filter"},
     "run": {"max_time_s"},
 }
@@ -123,6 +124,7 @@ class Scenario:
     replan_period_s: float = 1.0
     switch_margin: float = 0.1
     final_energy: bool = True
+    min_final_agl_ft: float = 300.0
     eta_s: float = 4.0
     omega_s: float = 10.0
     sigma: float = 5.0
@@ -256,6 +258,7 @@ def parse_scenario(data: dict[str, Any], source: str = "<scenario>", base_dir: P
         fields["replan_period_s"] = _num("planning.replan_period_s", pl.get("replan_period_s", 1.0), 0.05, 60.0)
         fields["switch_margin"] = _num("planning.switch_margin", pl.get("switch_margin", 0.1), 0.0, 1.0)
         fields["final_energy"] = _bool("planning.final_energy", pl.get("final_energy", True))
+        fields["min_final_agl_ft"] = _num("planning.min_final_agl_ft", pl.get("min_final_agl_ft", 300.0), 0.0, 5000.0)
         est = data.get("estimator", {})
         fields["eta_s"] = _num("estimator.eta_s", est.get("eta_s", 4.0), 0.0, 120.0, lo_open=True)
         fields["omega_s"] = _num("estimator.omega_s", est.get("omega_s", 10.0), 0.0, 600.0, lo_open=True)

@@ -73,6 +73,8 @@ def test_outputs_not_overwritten(c172_run):
     ("[planning]\nbanks_deg = [0]", "planning.banks_deg"),
     ("[sensors]\ncolour = 1", "sensors.colour"),
     ("[engines]\nthrottle = 0.3", "engines.throttle"),
+    ("[planning]\nmin_final_agl_ft = -5", "planning.min_final_agl_ft"),
+    ('[planning]\nfinal_energy = "yes"', "planning.final_energy"),
 ])
 def test_bad_scenario_names_the_field(tmp_path, change, field):
     text = C172.read_text()

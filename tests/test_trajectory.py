@@ -19,7 +19,7 @@ def _chord_headings_rad(pts):
     return np.arctan2(d[keep, 0], d[keep, 1])
 
 
-def check_invariants(p, start, thr, model=A320):
+def check_invariants(p, start, thr, model=A320, min_final_height_ft=0.0):
     pts = p.trajectory.points
     assert pts.shape[1] == 4 and len(p.trajectory.kinds) == len(pts)
     # starts at the start pose
@@ -43,7 +43,7 @@ def check_invariants(p, start, thr, model=A320):
         assert pts[-1, 2] - thr.z_ft == pytest.approx(p.arrival_error_ft, abs=1e-6)
         assert p.arrival_error_ft > -1.0 and p.deficit_ft == 0.0
         if abs(p.arrival_error_ft) >= 1.0:
-            assert_no_exact_solution(p, start, thr, model)
+            assert_no_exact_solution(p, start, thr, model, min_final_height_ft)
     else:
         assert p.deficit_ft > 0 and pts[-1, 2] < thr.z_ft
     # banks: turns and spirals at +-phi, straights and final wings level
@@ -55,7 +55,7 @@ def check_invariants(p, start, thr, model=A320):
     assert (p.extension_ft > 0) == bool(np.any(kinds == FINAL))
 
 
-def assert_no_exact_solution(p, start, thr, model):
+def assert_no_exact_solution(p, start, thr, model, min_final_height_ft=0.0):
     """An inexact arrival is allowed only where no (spirals, e) pair arrives exactly.
 
     Scans e over 0..30 nm in 25 ft steps for every spiral count: a sign change
@@ -67,7 +67,7 @@ def assert_no_exact_solution(p, start, thr, model):
     cost = 2 * math.pi * p.radius_ft / g_turn
     e_min = gd * p.trajectory.final_energy_ft  # with an energy budget the final is at least this long
     left = []
-    for u in np.arange(0.0, 30 * 6076.0, 25.0):
+    for u in np.arange(gd * min_final_height_ft, 30 * 6076.0, 25.0):
         e = e_min + u
         d = dubins.shortest((start.x_ft, start.y_ft, start.heading_deg),
                             (thr.x_ft - e * ux, thr.y_ft - e * uy, thr.heading_deg), p.radius_ft)
@@ -265,3 +265,29 @@ def test_trajectory_of_a_start_on_the_threshold_is_one_point():
     p = plan_path(thr, thr, A320, 30, 210)
     assert p.reachable and p.length_ft == 0.0
     assert p.trajectory.points.tolist() == [[0.0, 0.0, 20.0, 0.0]] and p.trajectory.kinds.tolist() == [FINAL]
+
+
+@settings(max_examples=300, deadline=None)
+@given(poses, st.sampled_from([20.0, 30.0, 45.0]), st.sampled_from([0.0, 1179.4]), st.floats(0, 1000),
+       st.floats(0, 359.99))
+def test_min_final_height_invariants(pose, bank, energy_ft, min_h_ft, rwy_heading):
+    x, y, h, z = pose
+    thr = Pose(0.0, 0.0, 20.0, rwy_heading)
+    start = Pose(x, y, 20.0 + z, h)
+    p = plan_path(start, thr, A320, bank, 210.0, final_energy_ft=energy_ft, min_final_height_ft=min_h_ft)
+    check_invariants(p, start, thr, min_final_height_ft=min_h_ft if min_h_ft >= 1e-3 else 0.0)
+    if p.reachable and min_h_ft >= 1e-3:  # below: treated as none
+        pts, kinds = p.trajectory.points, p.trajectory.kinds
+        i0 = int(np.argmax(kinds == FINAL)) - 1
+        assert pts[i0, 2] - thr.z_ft >= min_h_ft - 1e-6  # the final starts high enough
+        assert p.extension_ft >= 9.0 * (energy_ft + min_h_ft) - 1e-6
+
+
+def test_min_final_height_makes_a_low_turn_unreachable():
+    thr = Pose(0, 0, 20, 0)
+    start = Pose(-30000, -30000, 20 + 30000 * math.sqrt(2) / 17.25 + 150, 45)  # 150 ft to spare, then a turn
+    assert plan_path(start, thr, A320, 45, 210).reachable
+    p = plan_path(start, thr, A320, 45, 210, min_final_height_ft=2000.0)
+    assert not p.reachable and p.deficit_ft > 0
+    with pytest.raises(ValueError, match="min_final_height_ft"):
+        plan_path(start, thr, A320, 45, 210, min_final_height_ft=float("inf"))

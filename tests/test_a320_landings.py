@@ -1,0 +1,81 @@
+"""The A320-class model flown to touchdown in JSBSim: the paper's twelve
+hypothetical LaGuardia starts (planned once), US Airways 1549 closed loop, and
+the damaged aircraft with and without refinement (the DDDAS effect).
+
+Each run takes one to three seconds of wall time; the whole file well under a
+minute."""
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from scenarios.hudson_1549 import scenario_data  # noqa: E402
+from scenarios.lga_hypothetical import ALTITUDES_FT, RUNWAYS, scenario_for  # noqa: E402
+from sim.loop import ClosedLoop, run_scenario  # noqa: E402
+from sim.scenario import load_scenario, parse_scenario  # noqa: E402
+from sim.truth import true_g0  # noqa: E402
+
+TOL = {"cross_ft": 40.0, "along_max_ft": 3000.0, "sink_fps": 8.0}
+
+
+def assert_on_runway(s: dict, airport: str | None = None) -> None:
+    td = s["touchdown"]
+    assert s["outcome"] == "landed", (s["outcome"], s.get("reason"), td)
+    assert abs(td["cross_ft"]) <= TOL["cross_ft"], td
+    assert 0.0 <= td["along_ft"] <= TOL["along_max_ft"], td
+    assert td["sink_fps"] <= TOL["sink_fps"] and not td["airframe_contact"], td
+    assert s["within_tolerance"] is True
+    if airport is not None:
+        assert s["airport"] == airport
+
+
+@pytest.fixture(scope="module")
+def lga_g0():
+    """The A320G's own measured g0 (one JSBSim measurement per start altitude)."""
+    return {alt: scenario_for(alt, RUNWAYS[0]).g0_prior for alt in ALTITUDES_FT}
+
+
+@pytest.mark.parametrize("alt_ft", ALTITUDES_FT)
+@pytest.mark.parametrize("runway", RUNWAYS)
+def test_lga_hypothetical_reachable_plans_touch_down_on_the_runway(alt_ft, runway, lga_g0):
+    scenario = scenario_for(alt_ft, runway, lga_g0[alt_ft])
+    reachable = ClosedLoop(scenario).current.reachable  # the one plan, from the start state
+    s = run_scenario(scenario)
+    if not reachable:
+        assert s["first_no_reachable_s"] == 0.0  # said at once
+        pytest.skip(f"KLGA {runway} is out of reach from {alt_ft} ft (the planner says so at t = 0)")
+    assert s["replans"] == 1  # planned once, flown open loop
+    assert_on_runway(s, "KLGA")
+    assert s["runway"].lstrip("0") == runway
+
+
+def test_hudson_1549_lands_at_laguardia_with_refinement():
+    scenario = parse_scenario(scenario_data(4.0, None, True, 1549), source="test")
+    s = run_scenario(scenario)
+    assert_on_runway(s, "KLGA")
+    assert s["g0_estimates"], "the estimator accepted no g0 on the way down"
+    # turning flight all the way (20-45 deg): within 10 % (steady glide: 3 %, tests/test_estimator_jsbsim.py)
+    truth = true_g0(scenario)
+    assert all(abs(g - truth) / truth < 0.10 for _, g in s["g0_estimates"])
+
+
+def test_damaged_aircraft_static_prior_misses_refined_knows_early():
+    base = load_scenario(ROOT / "scenarios" / "damaged_a320.toml")
+    static = run_scenario(base.with_changes(refine=False, name="damaged_static"))
+    refined = run_scenario(base.with_changes(refine=True, name="damaged_refined"))
+    # the static prior starts on a plan it calls reachable ...
+    first = static["events"][0]
+    assert first[1] == "replan" and "(reachable" in first[2]
+    # ... and does not land on that runway
+    assert not (static["outcome"] == "landed" and static["within_tolerance"])
+    # refinement learns a g0 near the truth, far below the prior ...
+    est = [g for _, g in refined["g0_estimates"]]
+    truth = true_g0(base)
+    assert truth < 14.0 and est and abs(est[-1] - truth) / truth < 0.05
+    # ... and lands, or says nothing is reachable before the static run does
+    if not (refined["outcome"] == "landed" and refined["within_tolerance"]):
+        assert refined["first_no_reachable_s"] is not None
+        assert static["first_no_reachable_s"] is None or refined["first_no_reachable_s"] < static["first_no_reachable_s"]
