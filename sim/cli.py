@@ -62,6 +62,9 @@ def screen(summary: dict) -> str:
                  f"g0         prior {summary['g0_prior']:.2f}, final {summary['g0_final']:.2f}")
     if est:
         lines.append(f"estimates  {len(est)} accepted, first at t = {est[0][0]:.0f} s ({est[0][1]:.2f})")
+    elif summary.get("refine"):
+        lines.append("estimates  none accepted: no 14 s stretch of steady best-glide flight (speed within 4 kt "
+                     "for 20 s, bank within 12 deg)")
     if summary.get("first_no_reachable_s") is not None:
         lines.append(f"warning    no site reachable from t = {summary['first_no_reachable_s']:.0f} s")
     lines.append(f"replans    {summary['replans']}, plan switches {summary['plan_switches']}; cross-track rms "

@@ -14,6 +14,8 @@ model no longer describes what is flown.
 from __future__ import annotations
 
 import math
+import statistics
+from collections import deque
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -46,11 +48,15 @@ EXTRA_DRAG_PROPERTY = "aero/extra-drag-cd"
 #: more than STEADY_BANK_DEG since the previous sample, restarts its window.
 STEADY_SPEED_KT = 4.0
 STEADY_BANK_DEG = 5.0
-#: ... and samples of the first seconds after the engines quit are not fed at all:
-#: the speed is still settling onto best glide (a drift of 0.25 kt/s at 220 kt frees
-#: 5 ft/s of energy height, a sixth of the sink rate, read as a better glide). At
-#: 1 Hz with 1.5 kt airspeed noise such a drift is too small to detect per sample.
-ESTIMATOR_SETTLE_S = 25.0
+#: ... and only once the airspeed (median of the last 3 samples, against noise) has
+#: stayed within STEADY_SPEED_KT of best glide this long: after the engines quit
+#: or a start off best-glide speed, the speed still drifts onto it for a while (a
+#: drift of 0.25 kt/s at 220 kt frees 5 ft/s of energy height, a sixth of the sink
+#: rate, read as a better glide), too little to detect per sample at 1 Hz with 1.5 kt noise.
+ESTIMATOR_SETTLE_S = 20.0
+#: ... and while the bank has stayed within this range over the estimator's last
+#: eta + omega seconds: a roll-out trades energy the estimator reads as glide.
+STEADY_BANK_RANGE_DEG = 12.0
 #: Sensor smoothing for the estimator: a steady-glide tuning (vertical-acceleration
 #: noise 0.15 ft/s^2). Manoeuvres restart the estimator window anyway (see above).
 SENSOR_FILTER = FilterParams(alt_accel_sd_ft_s2=0.15)
@@ -162,6 +168,10 @@ class ClosedLoop:
         self._challenger: tuple[LandingSite, float] | None = None
         self._challenger_wins = 0
         self._last_bank: float | None = None
+        self._recent_cas: deque[float] = deque(maxlen=3)
+        self._band_since: float | None = None  # since when the airspeed is on best glide
+        window_n = int(round((scenario.eta_s + scenario.omega_s) * scenario.sensors.rate_hz)) + 1
+        self._recent_bank: deque[float] = deque(maxlen=max(window_n, 2))
         if recorder is not None:
             recorder.log_runways(self.targets)
         self._after_replan(0.0, plans, switched=True)
@@ -243,8 +253,6 @@ class ClosedLoop:
     def _feed_estimator(self, samples) -> None:
         target_kt = float(self.profile.best_glide_kt)
         for s in samples:
-            if s.t_s < ESTIMATOR_SETTLE_S:
-                continue
             tas, alt = s.tas_kt, s.pressure_alt_ft
             if self.filter is not None:
                 tas, alt = self.filter.update(tas, alt)
@@ -254,8 +262,16 @@ class ClosedLoop:
                 bank = self._last_bank if self._last_bank is not None else 0.0
             else:
                 bank = s.bank_deg
-                steady = (abs(s.cas_kt - target_kt) <= STEADY_SPEED_KT
-                          and (self._last_bank is None or abs(bank - self._last_bank) <= STEADY_BANK_DEG))
+                self._recent_cas.append(s.cas_kt)
+                if abs(statistics.median(self._recent_cas) - target_kt) > STEADY_SPEED_KT:
+                    self._band_since = None
+                elif self._band_since is None:
+                    self._band_since = s.t_s
+                settled = self._band_since is not None and s.t_s - self._band_since >= ESTIMATOR_SETTLE_S
+                self._recent_bank.append(abs(bank))
+                steady = (settled and abs(s.cas_kt - target_kt) <= STEADY_SPEED_KT
+                          and (self._last_bank is None or abs(bank - self._last_bank) <= STEADY_BANK_DEG)
+                          and max(self._recent_bank) - min(self._recent_bank) <= STEADY_BANK_RANGE_DEG)
                 self._last_bank = bank
                 if not steady:
                     self.estimator.reset()

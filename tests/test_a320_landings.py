@@ -53,13 +53,21 @@ def test_lga_hypothetical_reachable_plans_touch_down_on_the_runway(alt_ft, runwa
 
 
 def test_hudson_1549_lands_at_laguardia_with_refinement():
-    scenario = parse_scenario(scenario_data(4.0, None, True, 1549), source="test")
+    """``make run``'s scenario (recorder time t+4 s): KLGA 22 within tolerance."""
+    s = run_scenario(parse_scenario(scenario_data(4.0, None, True, 1549), source="test"))
+    assert_on_runway(s, "KLGA")
+
+
+def test_hudson_1549_from_the_bird_strike_estimates_g0_within_5_percent():
+    """From t+0 the glide has steady stretches: every accepted g0 is within 5 % of
+    the truth. (From t+4 the aircraft turns all the way down and the gates accept
+    nothing, which the summary says: an estimate from a roll-out was up to 25 % off.)"""
+    scenario = parse_scenario(scenario_data(0.0, None, True, 1549), source="test")
     s = run_scenario(scenario)
     assert_on_runway(s, "KLGA")
-    assert s["g0_estimates"], "the estimator accepted no g0 on the way down"
-    # turning flight all the way (20-45 deg): within 10 % (steady glide: 3 %, tests/test_estimator_jsbsim.py)
     truth = true_g0(scenario)
-    assert all(abs(g - truth) / truth < 0.10 for _, g in s["g0_estimates"])
+    assert len(s["g0_estimates"]) >= 5
+    assert all(abs(g - truth) / truth < 0.05 for _, g in s["g0_estimates"])
 
 
 def test_damaged_aircraft_static_prior_misses_refined_knows_early():
