@@ -13,7 +13,7 @@ from aircraft.profiles import PROFILES, get_profile
 from planner.geo import LocalFrame, magnetic_to_true_deg
 from planner.plan import DEFAULT_BANKS_DEG, PlanSet, StartState, plan
 from planner.runways import LandingSite, airport_runways, find_runway, load_sites, runways_within
-from planner.trajectory import SEARCHES
+from planner.trajectory import SEARCHES, final_energy_ft
 
 PROG = "python -m planner"
 
@@ -61,6 +61,11 @@ def build_parser() -> argparse.ArgumentParser:
                       help=f"bank angles, deg in (0, 90) (default {' '.join(f'{b:g}' for b in DEFAULT_BANKS_DEG)})")
     opts.add_argument("--search", choices=SEARCHES, default="exact",
                       help="extended-final solve: exact (to 0.001 ft) or the paper's linear 50 ft steps")
+    opts.add_argument("--approach-kt", type=float, metavar="KT",
+                      help="true airspeed at the threshold: the kinetic energy from --airspeed-kt down to it "
+                           "is budgeted on the final, which gets longer (default: none, the paper's model)")
+    opts.add_argument("--min-final-agl-ft", type=float, metavar="FT",
+                      help="the final starts at least this high above the runway (default 0, the paper's model)")
     opts.add_argument("--json", action="store_true", help="print the result as JSON")
     opts.add_argument("--points", action="store_true", help="include trajectory points in the JSON")
     opts.add_argument("--rrd", type=Path, metavar="FILE", help="write a rerun recording of runways and candidates")
@@ -78,6 +83,7 @@ _KEYS = {
     "magnetic_heading_deg": float, "magnetic_variation_deg": float, "airspeed_kt": float,
     "aircraft": str, "g0": float, "dirty_g": float, "airport": list, "runway": list,
     "within_nm": float, "sites": str, "bank": list, "search": str, "points": bool,
+    "approach_kt": float, "min_final_agl_ft": float,
 }
 
 
@@ -125,7 +131,8 @@ def _resolve_sites(req: dict[str, Any], lat: float, lon: float, alt_ft: float) -
 
 
 def parse_request(req: dict[str, Any]) -> tuple[StartState, list[LandingSite], GlideModel, list[float], str]:
-    """Validate one planning request (flag names with underscores) into planner inputs."""
+    """Validate one planning request (flag names with underscores) into planner inputs
+    (the final's options: :func:`final_options`)."""
     unknown = sorted(set(req) - set(_KEYS))
     if unknown:
         raise InputError(f"unknown key(s) {', '.join(unknown)}; allowed: {', '.join(sorted(_KEYS))}")
@@ -178,6 +185,19 @@ def parse_request(req: dict[str, Any]) -> tuple[StartState, list[LandingSite], G
     sites = _resolve_sites(req, lat, lon, alt_ft)
     state = StartState(lat, lon, alt_ft, heading, airspeed)
     return state, sites, GlideModel.with_dirty_ratio(g0, dirty), banks, search
+
+
+def final_options(req: dict[str, Any], airspeed_kt: float) -> dict[str, float]:
+    """``plan`` keyword arguments for the final: energy budget and least start height."""
+    out: dict[str, float] = {}
+    if req.get("approach_kt") is not None:
+        approach = _number("approach_kt", req["approach_kt"], lo=0.0, lo_open=True, hi=1000.0)
+        if approach > airspeed_kt:
+            raise InputError(f"approach_kt: must not exceed the airspeed flown ({airspeed_kt:g} kt), got {approach:g}")
+        out["final_energy_ft"] = final_energy_ft(airspeed_kt, approach)
+    if req.get("min_final_agl_ft") is not None:
+        out["min_final_height_ft"] = _number("min_final_agl_ft", req["min_final_agl_ft"], lo=0.0, hi=5000.0)
+    return out
 
 
 # ---------------------------------------------------------------- output
@@ -261,7 +281,9 @@ def _run_batch(args: argparse.Namespace) -> int:
                 if not isinstance(req, dict):
                     raise InputError("expected a JSON object of flag names with underscores")
                 state, sites, model, banks, search = parse_request(req)
-                res = result_json(plan(state, sites, model, banks, search=search), points=bool(req.get("points")))
+                final = final_options(req, state.airspeed_kt)
+                res = result_json(plan(state, sites, model, banks, search=search, **final),
+                                  points=bool(req.get("points")))
                 res = {"line": number, **res}
             except json.JSONDecodeError as exc:
                 failures += 1
@@ -290,8 +312,9 @@ def main(argv: list[str] | None = None) -> int:
                 _check_writable(path, args.force, flag)
         if args.batch:
             return _run_batch(args)
-        state, sites, model, banks, search = parse_request(_args_request(args))
-        result = plan(state, sites, model, banks, search=search)
+        req = _args_request(args)
+        state, sites, model, banks, search = parse_request(req)
+        result = plan(state, sites, model, banks, search=search, **final_options(req, state.airspeed_kt))
     except ValueError as exc:  # InputError included
         print(f"{PROG}: error: {exc}", file=sys.stderr)
         return 2

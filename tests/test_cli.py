@@ -78,6 +78,8 @@ def test_within_nm(capsys):
     (["--airport", "KLGA", "--lat", "nan"], "lat"),
     (["--airport", "KLGA", "--alt-ft", "5"], "below the elevation"),
     ([], "no landing sites"),
+    (["--airport", "KLGA", "--approach-kt", "300"], "approach_kt"),
+    (["--airport", "KLGA", "--min-final-agl-ft", "-1"], "min_final_agl_ft"),
 ])
 def test_bad_input_one_line_exit_2(extra, field):
     proc = subprocess.run([sys.executable, "-m", "planner", *T4, *extra], capture_output=True, text=True)
@@ -138,3 +140,19 @@ def test_rrd_recording_read_back(tmp_path, capsys):
     assert any("plans/chosen" in e for e in summary["entities"])
     code, _, err = run(T4 + ["--airport", "KLGA", "--rrd", str(path)], capsys)
     assert code == 2 and "--force" in err
+
+
+def test_final_energy_and_least_final_height_options():
+    args = ["--lat", "40.8513", "--lon", "-73.8767", "--alt-ft", "3152", "--heading-deg", "0",
+            "--airspeed-kt", "215", "--airport", "KLGA", "--bank", "45", "--json"]
+    runs = {}
+    for name, extra in (("paper", []), ("energy", ["--approach-kt", "140"]),
+                        ("both", ["--approach-kt", "140", "--min-final-agl-ft", "300"])):
+        proc = subprocess.run([sys.executable, "-m", "planner", *args, *extra], capture_output=True, text=True)
+        assert proc.returncode == 0, proc.stderr
+        runs[name] = {c["runway"]: c for c in json.loads(proc.stdout)["candidates"]}
+    # the speed bled off on the final lengthens it by at least 9 x 1179 ft
+    e_paper, e_energy = runs["paper"]["22"]["extension_ft"], runs["energy"]["22"]["extension_ft"]
+    assert e_energy >= 9 * (215 ** 2 - 140 ** 2) / (2 * 11.29) - 1e-3 and e_energy != e_paper
+    # a least final height can only remove plans
+    assert sum(c["reachable"] for c in runs["both"].values()) <= sum(c["reachable"] for c in runs["energy"].values())
