@@ -22,6 +22,9 @@ Longitudinal
     turn's pitch rate) under a speed-on-pitch outer loop (PID on KCAS):
     best-glide KCAS clean, approach KCAS dirty.
 Final (kind FINAL)
+    ``flap_lead_s`` before its start (at the ground speed; not when low or on a
+    plan that arrives short) the flaps start out to ``flap_lead_norm``, so that
+    slow flaps give the final its drag from the start.
     At its start: gear down, full flaps, approach speed (slewed at
     ``speed_ramp_kt_s``). Energy: the total-energy height error (height minus the
     plan's z at the current along-track point, plus the speed above the
@@ -160,6 +163,10 @@ class AircraftSettings:
     clean_final_gear_agl_ft: float = 600.0  # plan without FINAL: gear down here
     min_final_ft: float = 0.0  # no FINAL in the plan: final mode this far from the threshold
     threshold_crossing_ft: float = 0.0  # the final is flown to cross the threshold this high (aim point past it)
+    #: flaps start out to ``flap_lead_norm`` this long (at the ground speed) before the planned final,
+    #: so that slow flaps give the final its drag from its start (0: configure at the final)
+    flap_lead_s: float = 0.0
+    flap_lead_norm: float = 0.5
     flare_min_ft: float = 8.0
     flare_max_ft: float = 40.0
     flare_tau_s: float = 2.5
@@ -232,6 +239,7 @@ AIRCRAFT_SETTINGS: dict[str, AircraftSettings] = {
         clean_final_gear_agl_ft=1500.0,
         min_final_ft=0.0,
         threshold_crossing_ft=50.0,  # the airliner's usual 50 ft: touchdown 500-1000 ft past the threshold
+        flap_lead_s=15.0,  # its flaps take 24 s to full, most of the drag in the last 10 s
         flare_min_ft=25.0,
         flare_max_ft=100.0,
         flare_tau_s=4.0,
@@ -626,6 +634,12 @@ class Guidance:
             beta_cmd = self._energy(e_err, h_agl_rw, dt, self._approach_kcas(s_along, vc, vt))
         elif mode == GLIDE:
             self._speed_cmd = float(self.profile.best_glide_kt)
+            if s.flap_lead_s > 0.0:
+                to_final = (path.s_final_start - s_along) if path.final_start is not None else math.inf
+                # not when low, or on a plan that arrives short: the lead's drag costs height
+                lead = (0.0 <= to_final <= s.flap_lead_s * v_ref and h_err >= -s.energy_deadband_ft
+                        and path.arrival_error_ft >= -s.energy_deadband_ft)
+                self._n_flap.set_double_value(s.flap_lead_norm * s.full_flap_cmd_norm if lead else 0.0)
 
         if airborne:
             # lateral: L1 on the local tangent + plan bank feed-forward

@@ -70,6 +70,12 @@ def test_hudson_1549_from_the_bird_strike_estimates_g0_within_5_percent():
     assert all(abs(g - truth) / truth < 0.05 for _, g in s["g0_estimates"])
 
 
+def test_steady_wind_lands_within_tolerance():
+    """15 kt from 310 true over 1549's t+4 state (crosswind on KLGA 22)."""
+    s = run_scenario(load_scenario(ROOT / "scenarios" / "steady_wind.toml"))
+    assert_on_runway(s)
+
+
 def test_damaged_aircraft_static_prior_misses_refined_knows_early():
     base = load_scenario(ROOT / "scenarios" / "damaged_a320.toml")
     static = run_scenario(base.with_changes(refine=False, name="damaged_static"))
