@@ -22,6 +22,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
+import pyarrow as pa
 import rerun as rr
 import rerun.blueprint as rrb
 
@@ -134,6 +135,35 @@ def candidate_label(c: Candidate) -> str:
     return f"{c.site.label} {c.bank_deg:g}deg" + (f" #{c.rank}" if c.rank is not None else "")
 
 
+def candidate_polylines(candidates: Sequence[Candidate], max_points: int) -> tuple[np.ndarray, list[int]]:
+    """The faint strips of ``candidates``: ``(M, 3)`` points of all of them in order and
+    each one's count; every strip is ``thin_points(trajectory.points[:, :3], max_points)``.
+
+    Planner paths (:class:`planner.trajectory.PlannedPath`) not sampled yet are
+    evaluated at the kept points only (``thinned_polylines``: same values), so
+    drawing the candidates does not sample every trajectory.
+    """
+    from planner.trajectory import PlannedPath, thinned_polylines
+
+    paths = [c.path for c in candidates]
+    if all(isinstance(p, PlannedPath) for p in paths):
+        return thinned_polylines(paths, max_points)
+    strips = [p.thinned_points(max_points) if isinstance(p, PlannedPath)
+              else thin_points(p.trajectory.points[:, :3], max_points) for p in paths]
+    return (np.concatenate(strips) if strips else np.zeros((0, 3))), [len(s) for s in strips]
+
+
+def strips_array(points: np.ndarray, counts: Sequence[int]) -> pa.Array:
+    """LineStrip3D arrow array of consecutive strips of ``points`` (``counts`` rows each),
+    as ``rr.LineStrips3D`` would build it from the list of strips (float32 x, y, z)."""
+    dtype = rr.components.LineStrip3DBatch._ARROW_DATATYPE
+    flat = pa.array(np.ascontiguousarray(points, dtype=np.float32).reshape(-1))
+    offsets = np.zeros(len(counts) + 1, dtype=np.int32)
+    np.cumsum(counts, out=offsets[1:])
+    values = pa.FixedSizeListArray.from_arrays(flat, type=dtype.value_type)
+    return pa.ListArray.from_arrays(pa.array(offsets), values, type=dtype)
+
+
 def log_candidates(
     rec: rr.RecordingStream,
     entity: str,
@@ -143,9 +173,9 @@ def log_candidates(
     static: bool = False,
 ) -> None:
     """All ``candidates`` as one faint LineStrips3D row (reachable blue, unreachable red)."""
-    strips = [thin_points(c.path.trajectory.points[:, :3], max_points) for c in candidates]
+    points, counts = candidate_polylines(candidates, max_points)
     colors = [REACHABLE_COLOR if c.reachable else UNREACHABLE_COLOR for c in candidates]
-    rec.log(entity, rr.LineStrips3D(strips, colors=colors, radii=FAINT_RADIUS), static=static)
+    rec.log(entity, rr.LineStrips3D(strips_array(points, counts), colors=colors, radii=FAINT_RADIUS), static=static)
 
 
 def log_chosen(rec: rr.RecordingStream, entity: str, chosen: Candidate | None, *, static: bool = False) -> None:

@@ -17,6 +17,9 @@ Per-step samples are buffered in memory by ``add_samples`` and sent with
 ``send_columns`` in batches (``flush``, every ``flush_every`` samples, and
 ``close``): never one log call per physics step. About 0.15 s per 100,000
 per-step samples (buffering, all five series and the flown points, close).
+Replans are buffered too and sent in columns with the samples: one row of
+candidates (thinned to ``max_candidate_points`` each, computed without sampling
+an unsampled trajectory) and one of the chosen plan per replan.
 """
 from __future__ import annotations
 
@@ -77,6 +80,16 @@ _KIND = re.compile(r"[a-z][a-z0-9_]*\Z")
 _NCOL = 9  # t, x, y, z, alt, kcas, g_hat, g0, cross_track
 _SCALAR_TYPES = (float, int, np.floating, np.integer)
 NAN = float("nan")
+
+
+def _rgba32(color: tuple[int, int, int, int]) -> int:
+    """A colour as rerun stores it (0xRRGGBBAA)."""
+    r, g, b, a = color
+    return (r << 24) | (g << 16) | (b << 8) | a
+
+
+_REACHABLE, _UNREACHABLE, _CHOSEN = (_rgba32(c) for c in (record.REACHABLE_COLOR, record.UNREACHABLE_COLOR,
+                                                           record.CHOSEN_COLOR))
 
 
 def _ns(t_s: np.ndarray) -> np.ndarray:
@@ -148,6 +161,12 @@ class FlightRecorder:
         self._blocks: list[np.ndarray] = []
         self._buffered = 0
         self._last_bin: float | None = None
+        self._replan_t: list[float] = []
+        self._replan_points: list[np.ndarray] = []
+        self._replan_counts: list[list[int]] = []
+        self._replan_colors: list[list[int]] = []
+        self._chosen: list[tuple[float, np.ndarray, str]] = []
+        self._replan_buffered = 0
         self._closed = False
         self._rec = rr.RecordingStream(application_id, recording_id=recording_id)
         self._rec.set_log_time_enabled(False)  # sim_time is the only timeline
@@ -177,12 +196,59 @@ class FlightRecorder:
         return record.log_runways(self._rec, self.frame, sites_with_poses)
 
     def log_replan(self, t_s: float, planset: PlanSet, chosen: Candidate | None) -> None:
-        """A replan at ``t_s``: all its candidates faint, ``chosen`` bold (None clears it)."""
+        """A replan at ``t_s``: all its candidates faint, ``chosen`` bold (None clears it).
+
+        Buffered like the samples (one row of each entity per replan, sent in
+        columns by ``flush``): the candidates' strips are thinned to at most
+        ``max_candidate_points`` points without sampling their trajectories.
+        """
         self._check_open()
         self._set_time(t_s)
-        record.log_candidates(self._rec, REPLANS, planset.candidates, max_points=self.max_candidate_points)
-        record.log_chosen(self._rec, CHOSEN, chosen)
+        cands = planset.candidates
+        points, counts = record.candidate_polylines(cands, self.max_candidate_points)
+        self._replan_t.append(float(t_s))
+        self._replan_points.append(points.astype(np.float32))
+        self._replan_counts.append(counts)
+        self._replan_colors.append([_REACHABLE if c.reachable else _UNREACHABLE for c in cands])
+        self._replan_buffered += len(points)
+        if chosen is None:
+            self._flush_replans()
+            record.log_chosen(self._rec, CHOSEN, None)
+        else:
+            self._chosen.append((float(t_s), chosen.path.trajectory.points, record.candidate_label(chosen)))
+            self._replan_buffered += len(self._chosen[-1][1])
         self.replans_logged += 1
+        if self._replan_buffered >= 50 * self.flush_every:
+            self._flush_replans()
+
+    def _flush_replans(self) -> None:
+        """Send the buffered replans: candidates and chosen plans, one row each per replan."""
+        if self._replan_t:
+            t_ns = _ns(self._replan_t)
+            counts = [n for row in self._replan_counts for n in row]
+            strips = record.strips_array(np.concatenate(self._replan_points), counts)
+            colors = np.array([c for row in self._replan_colors for c in row], dtype=np.uint32)
+            per_row = [len(row) for row in self._replan_counts]
+            cols = []
+            for col in rr.LineStrips3D.columns(strips=strips, colors=colors,
+                                               radii=np.full(len(t_ns), record.FAINT_RADIUS, dtype=np.float32)):
+                cols.append(col if col.descriptor.component.endswith(":radii") else col.partition(per_row))
+            self._rec.send_columns(REPLANS, indexes=[rr.TimeColumn(TIMELINE, duration=t_ns)], columns=cols,
+                                   strict=True)
+            self._replan_t, self._replan_points, self._replan_counts, self._replan_colors = [], [], [], []
+        if self._chosen:
+            t_ns = _ns([c[0] for c in self._chosen])
+            pts = [c[1][:, :3] for c in self._chosen]
+            strips = record.strips_array(np.concatenate(pts), [len(p) for p in pts])
+            n = len(pts)
+            cols = rr.LineStrips3D.columns(
+                strips=strips, colors=np.full(n, _CHOSEN, dtype=np.uint32),
+                radii=np.full(n, record.BOLD_RADIUS, dtype=np.float32),
+                labels=[c[2] for c in self._chosen], show_labels=np.ones(n, dtype=bool))
+            self._rec.send_columns(CHOSEN, indexes=[rr.TimeColumn(TIMELINE, duration=t_ns)], columns=cols,
+                                   strict=True)
+            self._chosen = []
+        self._replan_buffered = 0
 
     def log_event(self, t_s: float, kind: str, text: str, *, level: str | None = None) -> None:
         """A TextLog line "<kind>: <text>" under ``events``; level from EVENT_LEVELS unless given."""
@@ -234,9 +300,11 @@ class FlightRecorder:
             self._rows = []
 
     def flush(self) -> int:
-        """Send the buffered samples (send_columns, one call per entity); returns how many."""
+        """Send the buffered replans and samples (send_columns, one call per entity); returns
+        how many samples."""
         if self._closed:
             return 0
+        self._flush_replans()
         self._move_rows()
         if not self._blocks:
             return 0
@@ -294,6 +362,6 @@ class FlightRecorder:
         self.close()
 
     def __del__(self) -> None:
-        if not getattr(self, "_closed", True) and getattr(self, "_buffered", 0):
+        if not getattr(self, "_closed", True) and (getattr(self, "_buffered", 0) or getattr(self, "_replan_t", None)):
             warnings.warn(f"FlightRecorder for {self.path} was not closed; {self._buffered} buffered "
-                          "samples are lost", ResourceWarning, stacklevel=2)
+                          f"samples and {len(self._replan_t)} replans are lost", ResourceWarning, stacklevel=2)

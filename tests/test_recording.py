@@ -301,6 +301,10 @@ def test_with_the_real_planner(tmp_path):
     assert {"world/runways/KLGA_04", "world/runways/KLGA_22"} <= set(s["entities"])
     f = summarize_rrd(tmp_path / "f.rrd")
     assert f["replans"] == 1 and f["strips"]["world/replans/candidates"] == 4
+    (t, strips), = line_strips(tmp_path / "f.rrd", "world/replans/candidates")  # thinned as thin_points does
+    assert t == 0.0 and len(strips) == 4
+    for strip, c in zip(strips, ps.candidates):
+        np.testing.assert_array_equal(strip, thin_points(c.path.trajectory.points[:, :3], 120).astype(np.float32))
     assert f["strips"].get("world/plan/chosen", 0) == (1 if ps.best else 0)
 
 

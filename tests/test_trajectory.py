@@ -8,7 +8,7 @@ from hypothesis import given, settings, strategies as st
 from aircraft.model import GlideModel, turn_radius_ft
 from planner import dubins
 from planner.path import FINAL, KINDS, SPIRAL, STRAIGHT, TURN, Pose
-from planner.trajectory import MAX_STEP_FT, plan_path
+from planner.trajectory import MAX_STEP_FT, plan_path, thinned_polylines
 
 A320 = GlideModel.with_dirty_ratio(17.25, 9.0)
 
@@ -258,6 +258,30 @@ def test_lazy_vectorised_trajectory_equals_leg_by_leg_construction(pose, bank, s
     assert np.array_equal(traj.kinds, kinds) and traj.kinds.dtype == np.int8
     assert traj.final_energy_ft == (energy if p.extension_ft > 0.0 else 0.0)
     assert p.length_ft == pytest.approx(sum(leg[1] for leg in p._legs[4]), abs=0.0)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.tuples(poses, st.floats(5, 60), st.floats(0, 359.99), st.sampled_from([0.0, 1179.4])),
+                min_size=1, max_size=6), st.sampled_from([2, 3, 7, 120, 100_000]))
+def test_thinned_polylines_equal_thinned_sampled_trajectories(specs, max_points):
+    """Drawing candidates: the thinned polyline of a path not sampled yet, evaluated at the
+    kept points only, equals ``thin_points`` of its sampled trajectory, bit for bit."""
+    from planner.record import thin_points
+
+    paths = []
+    for (x, y, h, z), bank, rwy_heading, energy in specs:
+        paths.append(plan_path(Pose(x, y, 20.0 + z, h), Pose(0.0, 0.0, 20.0, rwy_heading), A320, bank, 210.0,
+                               final_energy_ft=energy))
+    paths.append(plan_path(Pose(0.0, 0.0, 20.0, 90.0), Pose(0.0, 0.0, 20.0, 90.0), A320, 30, 210))  # no legs
+    for p in paths[::2]:
+        p.trajectory  # some sampled already, some not
+    lazy = [p for p in paths if "trajectory" not in vars(p)]
+    points, counts = thinned_polylines(paths, max_points)
+    assert all("trajectory" not in vars(p) for p in lazy)  # drawing samples nothing
+    expected = [thin_points(p.trajectory.points[:, :3], max_points) for p in paths]
+    assert counts == [len(e) for e in expected]
+    assert np.array_equal(points, np.concatenate(expected))
+    assert np.array_equal(paths[-1].thinned_points(max_points), expected[-1])
 
 
 def test_trajectory_of_a_start_on_the_threshold_is_one_point():
