@@ -340,15 +340,9 @@ def sample_legs(x0: float, y0: float, z0: float, heading_deg: float, legs, radiu
     return Trajectory(points=points, kinds=out_kinds, final_energy_ft=final_energy_ft)
 
 
-def _thin_index(n: int, max_points: int) -> np.ndarray:
-    """Indices ``planner.record.thin_points`` keeps of ``n`` points: every k-th, last kept."""
-    if n <= max_points:
-        return np.arange(n)
-    step = math.ceil((n - 1) / (max_points - 1))
-    idx = np.arange(0, n, step)
-    if idx[-1] != n - 1:
-        idx = np.append(idx, n - 1)
-    return idx
+def _thin_step(n: int, max_points: int) -> int:
+    """Stride ``planner.record.thin_points`` keeps of ``n`` points (the last is kept too)."""
+    return 1 if n <= max_points else math.ceil((n - 1) / (max_points - 1))
 
 
 def thinned_polylines(paths, max_points: int) -> tuple[np.ndarray, list[int]]:
@@ -362,77 +356,86 @@ def thinned_polylines(paths, max_points: int) -> tuple[np.ndarray, list[int]]:
     if max_points < 2:
         raise ValueError(f"max_points must be >= 2, got {max_points!r}")
     sin, cos = math.sin, math.cos
-    blocks: list[np.ndarray] = []  # sampled paths, thinned; None for the ones evaluated below
     counts: list[int] = []
-    rows: list[tuple] = []  # every evaluated leg: first, step, z, sink, px, py, ux, uy, th, sg, end, length, r
-    sel: list[np.ndarray] = []  # global point indices (>= 1) of the evaluated points, offset to their rows
-    starts: list[tuple[int, float, float, float]] = []  # (position in blocks, x0, y0, z0) of index-0 points
+    sampled: list[tuple[int, np.ndarray, int, bool]] = []  # out position, points, stride, last appended
+    lazy: list[tuple[int, int, float, float, float]] = []  # out position, count, start x, y, z
+    rows: list[tuple] = []  # every evaluated leg: first, step, z, sink, px, py, ux, uy, th, sg, r
+    ends: list[int] = []  # its last point, numbered over all evaluated paths
+    picks: list[np.ndarray] = []  # evaluated points (after each start), numbered the same way
+    pos = 0  # rows of the output so far
+    off = 0  # points (after the start) of the evaluated paths so far
     for p in paths:
         traj = p.__dict__.get("trajectory")
         if traj is not None:
-            pts = traj.points[:, :3]
-            blk = pts[_thin_index(len(pts), max_points)]
-            blocks.append(blk)
-            counts.append(len(blk))
-            continue
-        x0, y0, z0, heading_deg, legs, _ = p._legs
-        if not legs:
-            blocks.append(np.array([[x0, y0, z0]], dtype=float))
-            counts.append(1)
-            continue
-        r = p.radius_ft
-        x, y, z = x0, y0, z0
-        th = math.radians(90.0 - heading_deg)
-        total = 0
-        row0 = len(rows)
-        ends = []
-        for letter, length, kind, sink_per_ft in legs:  # as sample_legs
-            n = max(1, math.ceil(length / MAX_STEP_FT - 1e-9))
-            if letter == "S":
-                c, s_ = cos(th), sin(th)
-                rows.append((total, length / n, z, sink_per_ft, x, y, c, s_, th, 0.0, total + n, length, r))
-                x, y = x + length * c, y + length * s_
-            elif letter == "L":
-                cx, cy = x - r * sin(th), y + r * cos(th)
-                rows.append((total, length / n, z, sink_per_ft, cx, cy, 0.0, 0.0, th, 1.0, total + n, length, r))
-                th = th + length / r
-                x, y = cx + r * sin(th), cy - r * cos(th)
-            else:
-                cx, cy = x + r * sin(th), y - r * cos(th)
-                rows.append((total, length / n, z, sink_per_ft, cx, cy, 0.0, 0.0, th, -1.0, total + n, length, r))
-                th = th - length / r
-                x, y = cx - r * sin(th), cy + r * cos(th)
-            z = z - length * sink_per_ft
-            total += n
-            ends.append(total)
-        idx = _thin_index(total + 1, max_points)
-        leg = np.searchsorted(np.asarray(ends), idx[1:], side="left") + row0
-        sel.append(np.column_stack([idx[1:], leg]))
-        starts.append((len(blocks), x0, y0, z0))
-        blocks.append(None)
-        counts.append(len(idx))
-    if sel:
-        g_leg = np.concatenate(sel)
-        first, step, zl, sink, px, py, ux, uy, thl, sg, end, length, r = np.array(rows)[g_leg[:, 1]].T
-        s = g_leg[:, 0].astype(float)
-        s -= first
-        s *= step
-        last = g_leg[:, 0] == end
-        s[last] = length[last]  # a leg's last point at exactly its length
-        ths = s / r
-        ths *= sg
-        ths += thl
-        ev = np.empty((len(s), 3))
-        ev[:, 0] = px + sg * (r * np.sin(ths)) + s * ux
-        ev[:, 1] = py - sg * (r * np.cos(ths)) + s * uy
-        ev[:, 2] = zl - s * sink
+            n = len(traj.points)
+            step = _thin_step(n, max_points)
+            last = (n - 1) % step != 0
+            k = (n - 1) // step + 1 + last
+            sampled.append((pos, traj.points, step, last))
+        else:
+            x0, y0, z0, heading_deg, legs, _ = p._legs
+            r = p.radius_ft
+            x, y, z = x0, y0, z0
+            th = math.radians(90.0 - heading_deg)
+            total = off
+            for letter, length, kind, sink_per_ft in legs:  # as sample_legs
+                n = max(1, math.ceil(length / MAX_STEP_FT - 1e-9))
+                if letter == "S":
+                    c, s_ = cos(th), sin(th)
+                    rows.append((total, length / n, z, sink_per_ft, x, y, c, s_, th, 0.0, r, length))
+                    x, y = x + length * c, y + length * s_
+                elif letter == "L":
+                    cx, cy = x - r * sin(th), y + r * cos(th)
+                    rows.append((total, length / n, z, sink_per_ft, cx, cy, 0.0, 0.0, th, 1.0, r, length))
+                    th = th + length / r
+                    x, y = cx + r * sin(th), cy - r * cos(th)
+                else:
+                    cx, cy = x + r * sin(th), y - r * cos(th)
+                    rows.append((total, length / n, z, sink_per_ft, cx, cy, 0.0, 0.0, th, -1.0, r, length))
+                    th = th - length / r
+                    x, y = cx - r * sin(th), cy + r * cos(th)
+                z = z - length * sink_per_ft
+                total += n
+                ends.append(total)
+            n = total - off + 1
+            step = _thin_step(n, max_points)
+            if n > 1:
+                picks.append(np.arange(off + step, total + 1, step))
+                if (n - 1) % step:
+                    picks.append(np.array([total]))
+            k = (n - 1) // step + 1 + ((n - 1) % step != 0)
+            lazy.append((pos, k, x0, y0, z0))
+            off = total
+        counts.append(k)
+        pos += k
+    out = np.empty((pos, 3))
+    for at, pts, step, last in sampled:
+        m = (len(pts) - 1) // step + 1
+        out[at:at + m] = pts[::step, :3]
+        if last:
+            out[at + m] = pts[-1, :3]
+    if lazy:
+        ev = np.empty((0, 3))
+        if picks:
+            g = np.concatenate(picks)
+            ends_a = np.array(ends)
+            leg = np.searchsorted(ends_a, g, side="left")
+            first, step, zl, sink, px, py, ux, uy, thl, sg, r, length = np.array(rows)[leg].T
+            s = g.astype(float)
+            s -= first  # 1..n within each leg
+            s *= step
+            last = g == ends_a[leg]
+            s[last] = length[last]  # a leg's last point at exactly its length
+            ths = s / r
+            ths *= sg
+            ths += thl
+            ev = np.empty((len(s), 3))
+            ev[:, 0] = px + sg * (r * np.sin(ths)) + s * ux
+            ev[:, 1] = py - sg * (r * np.cos(ths)) + s * uy
+            ev[:, 2] = zl - s * sink
         i = 0
-        for pos, x0, y0, z0 in starts:
-            n = counts[pos] - 1
-            blk = np.empty((n + 1, 3))
-            blk[0] = x0, y0, z0
-            blk[1:] = ev[i:i + n]
-            blocks[pos] = blk
-            i += n
-    points = np.concatenate(blocks) if blocks else np.zeros((0, 3))
-    return points, counts
+        for at, k, x0, y0, z0 in lazy:
+            out[at] = x0, y0, z0
+            out[at + 1:at + k] = ev[i:i + k - 1]
+            i += k - 1
+    return out, counts
