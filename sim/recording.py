@@ -145,6 +145,7 @@ class FlightRecorder:
         flown_rate_hz: float = 10.0,
         flush_every: int = 20_000,
         max_candidate_points: int = 120,
+        replans_per_send: int = 16,
     ) -> None:
         if not (math.isfinite(flown_rate_hz) and flown_rate_hz > 0.0):
             raise ValueError(f"flown_rate_hz must be a finite number > 0, got {flown_rate_hz!r}")
@@ -155,6 +156,9 @@ class FlightRecorder:
         self.flown_rate_hz = float(flown_rate_hz)
         self.flush_every = int(flush_every)
         self.max_candidate_points = int(max_candidate_points)
+        if replans_per_send < 1:
+            raise ValueError(f"replans_per_send must be >= 1, got {replans_per_send!r}")
+        self.replans_per_send = int(replans_per_send)
         self.samples_added = 0
         self.replans_logged = 0
         self._rows: list[tuple] = []
@@ -198,9 +202,10 @@ class FlightRecorder:
     def log_replan(self, t_s: float, planset: PlanSet, chosen: Candidate | None) -> None:
         """A replan at ``t_s``: all its candidates faint, ``chosen`` bold (None clears it).
 
-        Buffered like the samples (one row of each entity per replan, sent in
-        columns by ``flush``): the candidates' strips are thinned to at most
-        ``max_candidate_points`` points without sampling their trajectories.
+        Buffered (one row of each entity per replan, sent in columns every
+        ``replans_per_send`` replans and by ``flush``): the candidates' strips are
+        thinned to at most ``max_candidate_points`` points without sampling their
+        trajectories.
         """
         self._check_open()
         self._set_time(t_s)
@@ -218,8 +223,8 @@ class FlightRecorder:
             self._chosen.append((float(t_s), chosen.path.trajectory.points, record.candidate_label(chosen)))
             self._replan_buffered += len(self._chosen[-1][1])
         self.replans_logged += 1
-        if self._replan_buffered >= 50 * self.flush_every:
-            self._flush_replans()
+        if len(self._replan_t) >= self.replans_per_send or self._replan_buffered >= 50 * self.flush_every:
+            self._flush_replans()  # let the writer thread encode them while the run goes on
 
     def _flush_replans(self) -> None:
         """Send the buffered replans: candidates and chosen plans, one row each per replan."""
@@ -282,15 +287,18 @@ class FlightRecorder:
             self._rows.append((t_s, x_ft, y_ft, z_ft, alt_ft, kcas, g_hat, g0, cross_track_ft))
             self._buffered += 1
         else:
-            cols = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in
-                                         (t_s, x_ft, y_ft, z_ft, alt_ft, kcas, g_hat, g0, cross_track_ft)))
-            if cols[0].ndim != 1:
-                raise ValueError(f"t_s must be a scalar or a 1-D array, got shape {cols[0].shape}")
-            if not np.all(np.isfinite(cols[0])):
+            values = (t_s, x_ft, y_ft, z_ft, alt_ft, kcas, g_hat, g0, cross_track_ft)
+            shape = np.broadcast_shapes(*(np.shape(v) for v in values))
+            if len(shape) != 1:
+                raise ValueError(f"t_s must be a scalar or a 1-D array, got shape {shape}")
+            block = np.empty((shape[0], _NCOL))
+            for i, v in enumerate(values):
+                block[:, i] = v  # broadcast, as float
+            if not np.all(np.isfinite(block[:, 0])):
                 raise ValueError("t_s must be finite")
             self._move_rows()
-            self._blocks.append(np.column_stack(cols))
-            self._buffered += len(cols[0])
+            self._blocks.append(block)
+            self._buffered += shape[0]
         if self._buffered >= self.flush_every:
             self.flush()
 
