@@ -83,6 +83,7 @@ class Flight:
             raise ValueError(f"timeout_s must be a positive number of seconds, got {timeout_s!r}")
         self.t_limit_s = self.session.t_s + float(timeout_s)
         self._n = session_config.steps_per_guidance
+        self._sim_time = self.session.node("simulation/sim-time-sec").get_double_value  # session.t_s
         self._decim = max(1, round(session_config.guidance_hz / sample_hz))
         self._tick = 0
         self._rows: list[tuple[float, ...]] = []
@@ -103,48 +104,59 @@ class Flight:
         t_wall = time.perf_counter()
         session, guidance, monitor, tap = self.session, self.guidance, self.monitor, self.tap
         run = session.fdm.run
-        n = self._n
-        t_stop = min(session.t_s + duration_s, self.t_limit_s)
+        sim_time = self._sim_time
+        update, check, in_window, watch_step = guidance.update, monitor.check, monitor.in_window, monitor.watch_step
+        poll = tap.poll if tap is not None else None
+        steps = range(self._n)
+        lookahead_ft = self._lookahead_ft
+        rows = self._rows
+        decim = self._decim
+        t_stop = min(sim_time() + duration_s, self.t_limit_s)
         new: list[SensorSample] = []
         path = guidance.path
-        while self.outcome is None:
-            t = session.t_s
-            if t >= t_stop - 1e-9:
-                if t >= self.t_limit_s - 1e-9:
-                    self._finish(timeout=True)
-                break
-            if monitor.in_window(self._lookahead_ft):
-                for _ in range(n):
-                    run()
-                    monitor.watch_step()
-            else:
-                for _ in range(n):
-                    run()
-            st = guidance.update()
-            monitor.check()
-            mode = st.mode
-            if mode == GLIDE or mode == FINAL_APPROACH:
-                e = st.cross_track_ft
-                self._xte_sq += e * e
-                self._xte_n += 1
-                if abs(e) > self._xte_max:
-                    self._xte_max = abs(e)
-            if self._tick % self._decim == 0:
-                self._rows.append((st.t_s, st.x_ft, st.y_ft, st.h_msl_ft, st.kcas, st.bank_deg, st.cross_track_ft))
-            self._tick += 1
-            if tap is not None:
-                sample = tap.poll(session)
-                if sample is not None:
-                    new.append(sample)
-            if monitor.airframe_contact:
-                self._finish()
-            elif mode == STOPPED:
-                self._finish()
-            elif not monitor.touched_down and path is guidance.path and guidance._k >= path.n_seg - 1 and (
-                    mode in (GLIDE, FINAL_APPROACH, FLARE)):
-                self._finish(overflew=True)
-            path = guidance.path
-        self._wall += time.perf_counter() - t_wall
+        # per-tick accumulators as locals, stored back below (same sums, same order)
+        tick, xte_sq, xte_n, xte_max = self._tick, self._xte_sq, self._xte_n, self._xte_max
+        try:
+            while self.outcome is None:
+                t = sim_time()
+                if t >= t_stop - 1e-9:
+                    if t >= self.t_limit_s - 1e-9:
+                        self._finish(timeout=True)
+                    break
+                if in_window(lookahead_ft):
+                    for _ in steps:
+                        run()
+                        watch_step()
+                else:
+                    for _ in steps:
+                        run()
+                st = update()
+                check()
+                mode = st.mode
+                if mode == GLIDE or mode == FINAL_APPROACH:
+                    e = st.cross_track_ft
+                    xte_sq += e * e
+                    xte_n += 1
+                    if abs(e) > xte_max:
+                        xte_max = abs(e)
+                if tick % decim == 0:
+                    rows.append((st.t_s, st.x_ft, st.y_ft, st.h_msl_ft, st.kcas, st.bank_deg, st.cross_track_ft))
+                tick += 1
+                if poll is not None:
+                    sample = poll(session)
+                    if sample is not None:
+                        new.append(sample)
+                if monitor.airframe_contact:
+                    self._finish()
+                elif mode == STOPPED:
+                    self._finish()
+                elif not monitor.touched_down and path is guidance.path and guidance._k >= path.n_seg - 1 and (
+                        mode in (GLIDE, FINAL_APPROACH, FLARE)):
+                    self._finish(overflew=True)
+                path = guidance.path
+        finally:
+            self._tick, self._xte_sq, self._xte_n, self._xte_max = tick, xte_sq, xte_n, xte_max
+            self._wall += time.perf_counter() - t_wall
         return new
 
     def _finish(self, timeout: bool = False, overflew: bool = False) -> None:

@@ -69,7 +69,8 @@ airframe points as BOGEY units).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from bisect import bisect_left, bisect_right
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 
@@ -357,6 +358,8 @@ class GuidedPath:
         self.tx, self.ty = tang[:, 0].tolist(), tang[:, 1].tolist()
         self.s = s.tolist()
         self.n_seg = len(allp) - 1
+        #: (x, y, ux, uy, length) of each segment, for project's scan
+        self._segments = list(zip(self.x, self.y, self.ux, self.uy, self.seglen))
         finals = [i for i in range(1, self.n_plan) if allk[i] == FINAL]
         #: index of the point where the planned extended final starts (None: no FINAL leg)
         self.final_start = (finals[0] - 1) if finals else None
@@ -374,33 +377,33 @@ class GuidedPath:
 
     def project(self, k: int, x: float, y: float, window_ft: float) -> tuple[int, float, float]:
         """Closest segment j in [k, k + window]: (j, a_ft along it, cross-track e_ft + right)."""
-        X, Y, UX, UY, L, S = self.x, self.y, self.ux, self.uy, self.seglen, self.s
-        s_lim = S[k] + window_ft
+        S = self.s
+        # segments k.. whose start lies within the window (s is non-decreasing)
+        m = bisect_right(S, S[k] + window_ft, k, self.n_seg)
         best_j, best_a, best_d2 = k, 0.0, math.inf
-        j, n = k, self.n_seg
-        while j < n and S[j] <= s_lim:
-            dx, dy = x - X[j], y - Y[j]
-            ux, uy = UX[j], UY[j]
+        j = k
+        for xj, yj, ux, uy, lj in self._segments[k:m]:
+            dx = x - xj
+            dy = y - yj
             a = dx * ux + dy * uy
             if a < 0.0:
                 a = 0.0
-            elif a > L[j]:
-                a = L[j]
-            ex, ey = dx - a * ux, dy - a * uy
+            elif a > lj:
+                a = lj
+            ex = dx - a * ux
+            ey = dy - a * uy
             d2 = ex * ex + ey * ey
             if d2 < best_d2:
                 best_j, best_a, best_d2 = j, a, d2
             j += 1
-        dx, dy = x - X[best_j], y - Y[best_j]
-        e = dx * UY[best_j] - dy * UX[best_j]
+        dx, dy = x - self.x[best_j], y - self.y[best_j]
+        e = dx * self.uy[best_j] - dy * self.ux[best_j]
         return best_j, best_a, e
 
     def segment_at(self, j: int, s_ft: float) -> int:
         """First segment index >= j whose end lies beyond along-path distance s_ft."""
-        S, n = self.s, self.n_seg
-        while j < n - 1 and S[j + 1] < s_ft:
-            j += 1
-        return j
+        # the first end at or beyond s_ft among segments j..n-2 (s is non-decreasing), else the last
+        return max(j, bisect_left(self.s, s_ft, j + 1, self.n_seg) - 1)
 
 
 @dataclass(frozen=True)
@@ -423,6 +426,12 @@ class GuidanceStatus:
     pitch_cmd_deg: float
     speed_cmd_kt: float
     drag_demand: float
+
+
+#: GuidanceStatus field names in order; the guidance loop fills a new status's __dict__
+#: with them directly (a frozen dataclass's __init__ costs 2.5 us per call, 20-50 times a second)
+_STATUS_FIELDS = tuple(f.name for f in fields(GuidanceStatus))
+_new_status = object.__new__
 
 
 class Guidance:
@@ -561,7 +570,7 @@ class Guidance:
 
     # -- the loop ---------------------------------------------------------------------
     def wheel_agl_ft(self) -> float:
-        return min(n.get_double_value() for n in self._n_main_agl)
+        return min([n.get_double_value() for n in self._n_main_agl])
 
     def main_wow(self) -> bool:
         for n in self._n_main_wow:
@@ -577,7 +586,9 @@ class Guidance:
         lat, lon = self._n_lat.get_double_value(), self._n_lon.get_double_value()
         if t >= self._lin_next_t:
             self._relinearise(lat, lon, t)
-        x, y = self._xy(lat, lon)
+        dlat, dlon = lat - self._lat0, lon - self._lon0  # self._xy(lat, lon), inline
+        x = self._x0 + self._jxa * dlat + self._jxo * dlon
+        y = self._y0 + self._jya * dlat + self._jyo * dlon
         h = self._n_h.get_double_value()
         vn, ve = self._n_vn.get_double_value(), self._n_ve.get_double_value()
         c, sn = self._cos_c, self._sin_c
@@ -596,7 +607,7 @@ class Guidance:
 
         # progress and cross-track
         v_ref = max(gs, 30.0)
-        l1 = self._l1_ft(v_ref)
+        l1 = max(gn.l1_min_ft, gn.l1_period_s * gn.l1_damping * v_ref / math.pi)  # self._l1_ft(v_ref)
         j, a, e = path.project(self._k, x, y, max(2.0 * l1, 300.0))
         self._k = j
         L = path.seglen[j]
@@ -655,7 +666,8 @@ class Guidance:
             lim = min(lim, gn.max_bank_deg * _D2R)
             phi_cmd = _clamp(phi_cmd, -lim, lim)
             err = phi_cmd - phi
-            k = self._gain_scale(vc)
+            ref = s.gain_schedule_kcas  # k = self._gain_scale(vc), inline
+            k = 1.0 if ref <= 0.0 else _clamp((ref / max(vc, 1.0)) ** 2, 0.3, 1.5)
             self._i_roll = _clamp(self._i_roll + gn.roll_ki * err * dt, -0.3, 0.3)  # ki not scheduled
             ail = _clamp(k * (gn.roll_kp * err - gn.roll_kd * p) + self._i_roll, -1.0, 1.0)
             # yaw
@@ -718,11 +730,12 @@ class Guidance:
             theta_cmd_deg = self._ground(t, e, gs, theta, q, phi, p, dt, vt)
             bank_cmd_deg = 0.0
 
-        self.status = GuidanceStatus(
+        self.status = status = _new_status(GuidanceStatus)  # a GuidanceStatus(...) without the frozen __init__
+        status.__dict__.update(zip(_STATUS_FIELDS, (
             t, mode, x, y, h, vc, phi * _R2D, e, s_along, z_plan, h_err, h_wheel,
             bank_cmd_deg, theta_cmd_deg, self._speed_cmd, self._drag,
-        )
-        return self.status
+        )))
+        return status
 
     # -- pieces -----------------------------------------------------------------------
     def _gain_scale(self, kcas: float) -> float:

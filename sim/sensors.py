@@ -123,8 +123,8 @@ class SensorTap:
         return self._next_t is None or t_s >= self._next_t - 1e-9
 
     def poll(self, session) -> SensorSample | None:
-        t = session.t_s
-        if not self.due(t):
+        nt = self._next_t  # self.due(session.t_s), inline: this runs at the guidance rate
+        if nt is not None and session.t_s < nt - 1e-9:
             return None
         return self.sample(session.state())
 
