@@ -1,9 +1,10 @@
-"""Closed-loop benchmark: wall time of a flown scenario against bare JSBSim
-stepping of the same simulated duration, side by side in one run.
+"""Flight benchmark: wall time of flown scenarios against bare JSBSim stepping
+of the same simulated duration, side by side in one run.
 
-``python -m sim.bench`` flies the 1549 scenario (replanning every second,
-estimator, recording) and the c172p engine-out scenario, then steps the same
-JSBSim model bare (``fdm.run()`` only) for the same simulated time.
+``python -m sim.bench`` flies a hypothetical LaGuardia start planned once (open
+loop: guidance, sensor tap, recording), the 1549 scenario (replanning every
+second, estimator, recording) and the c172p engine-out scenario, then steps the
+same JSBSim model bare (``fdm.run()`` only) for the same simulated time.
 """
 from __future__ import annotations
 
@@ -42,22 +43,28 @@ def flown(scenario, rrd: Path) -> dict:
 
 def main() -> None:
     from scenarios.hudson_1549 import scenario_data
+    from scenarios.lga_hypothetical import scenario_for
     from sim.scenario import load_scenario, parse_scenario
 
     cases = [
-        ("hudson_1549 (A320G, closed loop)", parse_scenario(scenario_data(4.0, None, True, 1549))),
-        ("c172_engine_out (c172p, closed loop)", load_scenario(ROOT / "scenarios" / "c172_engine_out.toml")),
+        ("lga_hypothetical 10000 ft / KLGA 31 (A320G, planned once, flown open loop)",
+         scenario_for(10000, "31"), "flown", "<= 2.5x"),
+        ("hudson_1549 (A320G, closed loop)", parse_scenario(scenario_data(4.0, None, True, 1549)),
+         "closed loop", "<= 3x"),
+        ("c172_engine_out (c172p, closed loop)", load_scenario(ROOT / "scenarios" / "c172_engine_out.toml"),
+         "closed loop", "<= 3x"),
     ]
-    print("closed loop vs bare JSBSim stepping of the same simulated time (one run, side by side)")
+    print("flown scenarios (guidance, sensor tap, recording) vs bare JSBSim stepping of the same simulated "
+          "time (one run, side by side)")
     with tempfile.TemporaryDirectory() as tmp:
-        for label, scenario in cases:
+        for label, scenario, kind, target in cases:
             s = flown(scenario, Path(tmp) / f"{scenario.name}.rrd")
             bare = bare_stepping_s(scenario.profile.jsbsim_model, s["sim_time_s"], scenario.alt_ft, scenario.kcas)
             wall = s["wall_time_s"]
             print(f"  {label}: {s['sim_time_s']:.0f} s simulated, outcome {s['outcome']}, {s['replans']} replans")
-            print(f"    closed loop {wall:6.2f} s wall ({s['sim_time_s'] / wall:5.0f}x real time)   "
+            print(f"    {kind} {wall:6.2f} s wall ({s['sim_time_s'] / wall:5.0f}x real time)   "
                   f"bare stepping {bare:6.2f} s ({s['sim_time_s'] / bare:5.0f}x)   ratio {wall / bare:4.2f}x "
-                  f"(targets: >= 100x real time, ratio <= 3x)")
+                  f"(targets: >= 100x real time, ratio {target})")
 
 
 if __name__ == "__main__":
