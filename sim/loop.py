@@ -18,7 +18,7 @@ import statistics
 from collections import deque
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -60,6 +60,18 @@ STEADY_BANK_RANGE_DEG = 12.0
 #: Sensor smoothing for the estimator: a steady-glide tuning (vertical-acceleration
 #: noise 0.15 ft/s^2). Manoeuvres restart the estimator window anyway (see above).
 SENSOR_FILTER = FilterParams(alt_accel_sd_ft_s2=0.15)
+
+
+def sensor_filter(sensors) -> FilterParams:
+    """SENSOR_FILTER at the tap's rate, with the measurement noise of the scenario's
+    sensor model (its defaults when the model has none)."""
+    p = replace(SENSOR_FILTER, dt_s=1.0 / sensors.rate_hz)
+    if sensors.noise and (sensors.alt_sd_ft or sensors.alt_quantum_ft) and sensors.airspeed_sd_kt:
+        p = replace(p, alt_noise_ft=sensors.alt_sd_ft, alt_quantum_ft=sensors.alt_quantum_ft,
+                    tas_noise_kt=sensors.airspeed_sd_kt)
+    return p
+
+
 #: A better plan must win this many replans in a row before it replaces the current one.
 SWITCH_PERSISTENCE = 3
 #: With nothing reachable, stay with the current site while its deficit is this close to the smallest.
@@ -150,8 +162,8 @@ class ClosedLoop:
         self.estimator = GlideRatioEstimator(EstimatorParams(eta_s=scenario.eta_s, omega_s=scenario.omega_s,
                                                              sigma=scenario.sigma,
                                                              sample_period_s=1.0 / scenario.sensors.rate_hz))
-        self.filter = AltitudeAirspeedFilter(SENSOR_FILTER) if scenario.filter else None
         sen = scenario.sensors
+        self.filter = AltitudeAirspeedFilter(sensor_filter(sen)) if scenario.filter else None
         noise = (NoiseModel(sen.seed, sen.airspeed_sd_kt, sen.alt_sd_ft, sen.alt_quantum_ft, sen.dropout_prob)
                  if sen.noise else None)
         self.tap = SensorTap(sen.rate_hz, noise)

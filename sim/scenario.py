@@ -28,8 +28,8 @@ value is reported as ``FILE: section.key: what was wrong (what is allowed)``.
     noise = true
     seed = 1549
     airspeed_sd_kt = 1.5
-    alt_sd_ft = 8.0
-    alt_quantum_ft = 20.0
+    alt_sd_ft = 4.0                    # pressure-altitude noise, ft (1 sigma)
+    alt_quantum_ft = 4.0               # 1549's recorder resolves pressure altitude to 4 ft
     dropout_prob = 0.02
     [sites]
     airports = ["KLGA", "KTEB"]
@@ -91,8 +91,8 @@ class SensorSettings:
     noise: bool = True
     seed: int = 0
     airspeed_sd_kt: float = 1.5
-    alt_sd_ft: float = 8.0
-    alt_quantum_ft: float = 20.0
+    alt_sd_ft: float = 4.0
+    alt_quantum_ft: float = 4.0  # the 1549 flight recorder's pressure-altitude resolution
     dropout_prob: float = 0.02
 
 
@@ -229,8 +229,8 @@ def parse_scenario(data: dict[str, Any], source: str = "<scenario>", base_dir: P
             noise=_bool("sensors.noise", sen.get("noise", True)),
             seed=int(_num("sensors.seed", sen.get("seed", 0), 0, 2**63 - 1, integer=True)),
             airspeed_sd_kt=_num("sensors.airspeed_sd_kt", sen.get("airspeed_sd_kt", 1.5), 0.0, 50.0),
-            alt_sd_ft=_num("sensors.alt_sd_ft", sen.get("alt_sd_ft", 8.0), 0.0, 500.0),
-            alt_quantum_ft=_num("sensors.alt_quantum_ft", sen.get("alt_quantum_ft", 20.0), 0.0, 500.0),
+            alt_sd_ft=_num("sensors.alt_sd_ft", sen.get("alt_sd_ft", 4.0), 0.0, 500.0),
+            alt_quantum_ft=_num("sensors.alt_quantum_ft", sen.get("alt_quantum_ft", 4.0), 0.0, 500.0),
             dropout_prob=_num("sensors.dropout_prob", sen.get("dropout_prob", 0.02), 0.0, 0.9),
         )
         sites = data.get("sites", {})
