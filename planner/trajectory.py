@@ -28,7 +28,6 @@ from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
-from scipy.optimize import brentq
 
 from aircraft.model import CLEAN, DIRTY, G_KN2_PER_FT, GlideModel, check_bank_deg, turn_radius_ft
 from planner import dubins
@@ -125,12 +124,13 @@ def plan_path(
     e_min_ft = g_dirty * final_energy_ft  # final length that only bleeds the speed off
     u_min_ft = g_dirty * min_final_height_ft  # final length that loses the least final height
     evaluations = 0
-    solved: dict[float, tuple[float, dubins.DubinsPath]] = {}
+    solved: dict[float, tuple[float, str, tuple[float, float, float]]] = {}
 
-    def solve(w_ft: float) -> tuple[float, dubins.DubinsPath]:
+    def solve(w_ft: float) -> tuple[float, str, tuple[float, float, float]]:
         """Height left at the threshold with no spiral, and the Dubins part, for a
         final ``w`` longer than its shortest, ``e_min + u_min`` (with no energy budget
-        and no least final height, ``w`` is ``e``)."""
+        and no least final height, ``w`` is ``e``); the Dubins part as word and
+        segment lengths (:func:`_path` makes the path of the one kept)."""
         nonlocal evaluations
         hit = solved.get(w_ft)
         if hit is not None:  # Brent's root, the grid scan and every spiral count revisit points
@@ -142,15 +142,16 @@ def plan_path(
         word, (a, b, c) = lengths_to(*goal)
         # _height_loss_ft of the path, the same sums in the same order
         loss = (a + c) / g_turn + b / g0 if word[1] == "S" else (a + b + c) / g_turn + 0 / g0
-        out = solved[w_ft] = height_ft - loss - u_ft / g_dirty, dubins.DubinsPath(word, (a, b, c), radius, start_t)
+        out = solved[w_ft] = height_ft - loss - u_ft / g_dirty, word, (a, b, c)
         return out
 
     def build(path, n_spiral, direction, w_ft, **kw):
+        path = dubins.DubinsPath(path[0], path[1], radius, start_t)
         u_ft = u_min_ft + w_ft
         return _build(start, threshold, path, n_spiral, direction, e_min_ft + u_ft, u_ft / g_dirty,
                       g_turn, g0, bank_deg, final_energy_ft, evaluations=evaluations, **kw)
 
-    excess0, path0 = solve(0.0)
+    excess0, *path0 = solve(0.0)
     if excess0 < 0.0:
         return build(path0, 0, "", 0.0, reachable=False, arrival_error_ft=excess0, deficit_ft=-excess0)
     n_spiral = int(excess0 // spiral_cost_ft)
@@ -160,7 +161,7 @@ def plan_path(
         e_ft, (left, path) = 0.0, (excess0, path0)
         while left - spiral_ft > LINEAR_TOLERANCE_FT and e_ft < MAX_EXTENSION_FT:
             e_ft += LINEAR_STEP_FT
-            left, path = solve(e_ft)
+            left, *path = solve(e_ft)
         error = left - spiral_ft
     else:
         # Most spirals first; where the Dubins length jumps (the goal slipping
@@ -175,8 +176,8 @@ def plan_path(
             if abs(error) <= EXACT_TOLERANCE_FT / 2:
                 break
         n_spiral, e_ft, path, error = best
-    direction = _spiral_direction(path, spiral) if n_spiral else ""
-    return build(path, n_spiral, direction, e_ft, reachable=error > -EXACT_TOLERANCE_FT,
+    direction = _spiral_direction(path[0], path[1], spiral) if n_spiral else ""
+    return build(path, n_spiral, direction, e_ft, reachable=bool(error > -EXACT_TOLERANCE_FT),
                  arrival_error_ft=error, deficit_ft=0.0)
 
 
@@ -204,6 +205,57 @@ def final_energy_ft(glide_tas_kt: float, approach_tas_kt: float) -> float:
     return max(glide_tas_kt ** 2 - approach_tas_kt ** 2, 0.0) / (2.0 * G_KN2_PER_FT)
 
 
+#: Brent's method stops once the arrival is this close (ft): far inside EXACT_TOLERANCE_FT.
+ROOT_FTOL_FT = 1e-3
+#: ... or once the bracket is this narrow (ft of e) ...
+ROOT_XTOL_FT = 1e-4
+#: ... or once it is narrower than this (ft) with the height left changing by more
+#: than 1 ft per ft across it: a jump of the Dubins length, not a root.
+JUMP_WIDTH_FT = 0.01
+
+
+def _brent(f, a: float, b: float, fa: float, fb: float) -> float:
+    """A root of ``f`` in ``[a, b]`` (``fa``, ``fb`` of opposite signs or zero):
+    Brent's method (van Wijngaarden-Dekker-Brent), stopped by ``ROOT_FTOL_FT``,
+    ``ROOT_XTOL_FT`` or a jump (``JUMP_WIDTH_FT``); the last point evaluated."""
+    c, fc = b, fb
+    d = e = b - a
+    while True:
+        if (fb > 0.0 and fc > 0.0) or (fb < 0.0 and fc < 0.0):
+            c, fc = a, fa
+            d = e = b - a
+        if abs(fc) < abs(fb):
+            a, b, c = b, c, b
+            fa, fb, fc = fb, fc, fb
+        tol1 = 4.4e-16 * abs(b) + 0.5 * ROOT_XTOL_FT
+        xm = 0.5 * (c - b)
+        if abs(xm) <= tol1 or abs(fb) <= ROOT_FTOL_FT:
+            return b
+        if abs(xm) <= 0.5 * JUMP_WIDTH_FT and abs(fc - fb) > 2.0 * abs(xm):
+            return b  # a jump
+        if abs(e) >= tol1 and abs(fa) > abs(fb):
+            s = fb / fa
+            if a == c:
+                p = 2.0 * xm * s
+                q = 1.0 - s
+            else:
+                q, r = fa / fc, fb / fc
+                p = s * (2.0 * xm * q * (q - r) - (b - a) * (r - 1.0))
+                q = (q - 1.0) * (r - 1.0) * (s - 1.0)
+            if p > 0.0:
+                q = -q
+            p = abs(p)
+            if 2.0 * p < min(3.0 * xm * q - abs(tol1 * q), abs(e * q)):
+                e, d = d, p / q
+            else:
+                d = e = xm
+        else:
+            d = e = xm
+        a, fa = b, fb
+        b += d if abs(d) > tol1 else (tol1 if xm > 0.0 else -tol1)
+        fb = f(b)
+
+
 def _solve_extension(solve, left0_ft, path0, spiral_ft, first_guess_ft):
     """Smallest-effort root of ``height left(e) = 0``: bracket, then Brent's method.
 
@@ -217,13 +269,13 @@ def _solve_extension(solve, left0_ft, path0, spiral_ft, first_guess_ft):
         return solve(e_ft)[0] - spiral_ft
 
     hi = max(first_guess_ft, 1.0)
-    while residual(hi) > 0.0:
+    while (f_hi := residual(hi)) > 0.0:
         if hi >= MAX_EXTENSION_FT:
-            left, path = solve(hi)
+            left, *path = solve(hi)
             return hi, path, left - spiral_ft
         hi = min(2.0 * hi, MAX_EXTENSION_FT)
-    e_ft = brentq(residual, 0.0, hi, xtol=1e-4, rtol=1e-12)
-    left, path = solve(e_ft)
+    e_ft = _brent(residual, 0.0, hi, left0_ft, f_hi)
+    left, *path = solve(e_ft)
     if abs(left - spiral_ft) <= EXACT_TOLERANCE_FT / 2:
         return e_ft, path, left - spiral_ft
     best = min([(0.0, path0, left0_ft), (e_ft, path, left - spiral_ft)], key=lambda c: _preference(c[2]))
@@ -231,8 +283,8 @@ def _solve_extension(solve, left0_ft, path0, spiral_ft, first_guess_ft):
     values = [residual(e) for e in grid]
     for a, b, fa, fb in zip(grid[:-1], grid[1:], values[:-1], values[1:]):
         if fa > 0.0 >= fb:
-            e = brentq(residual, a, b, xtol=1e-4, rtol=1e-12)
-            lf, p = solve(e)
+            e = _brent(residual, float(a), float(b), fa, fb)
+            lf, *p = solve(e)
             if _preference(lf - spiral_ft) < _preference(best[2]):
                 best = (e, p, lf - spiral_ft)
             if abs(best[2]) <= EXACT_TOLERANCE_FT / 2:
@@ -247,10 +299,10 @@ def _preference(error_ft: float) -> tuple[int, float]:
     return (1, error_ft) if error_ft > 0 else (2, -error_ft)
 
 
-def _spiral_direction(path: dubins.DubinsPath, spiral: str) -> str:
+def _spiral_direction(word: str, lengths_ft, spiral: str) -> str:
     if spiral != "auto":
         return "L" if spiral == "left" else "R"
-    turns = [c for c, _ in path.segments() if c != "S"]
+    turns = [c for c, l in zip(word, lengths_ft) if c != "S" and l > 1e-9]  # DubinsPath.segments
     return turns[-1] if turns else "L"
 
 
