@@ -106,6 +106,8 @@ class Flight:
         run = session.fdm.run
         sim_time = self._sim_time
         update, check, in_window, watch_step = guidance.update, monitor.check, monitor.in_window, monitor.watch_step
+        hagl = monitor._hagl.get_double_value
+        far_ft = monitor._far_ft(self._lookahead_ft)  # monitor.far_above, inline
         poll = tap.poll if tap is not None else None
         steps = range(self._n)
         lookahead_ft = self._lookahead_ft
@@ -123,7 +125,9 @@ class Flight:
                     if t >= self.t_limit_s - 1e-9:
                         self._finish(timeout=True)
                     break
-                if in_window(lookahead_ft):
+                # far above the ground (monitor.far_above) the monitor has nothing to do this tick
+                far = monitor._first is None and hagl() > far_ft
+                if not far and in_window(lookahead_ft):
                     for _ in steps:
                         run()
                         watch_step()
@@ -131,7 +135,8 @@ class Flight:
                     for _ in steps:
                         run()
                 st = update()
-                check()
+                if not far or hagl() <= far_ft:
+                    check()
                 mode = st.mode
                 if mode == GLIDE or mode == FINAL_APPROACH:
                     e = st.cross_track_ft

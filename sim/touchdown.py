@@ -167,6 +167,18 @@ class TouchdownMonitor:
     def wheel_agl_ft(self) -> float:
         return min(n.get_double_value() for n in self._main_agl)
 
+    def far_above(self, lookahead_ft: float) -> bool:
+        """True while :meth:`check` and :meth:`in_window` are certainly no-ops: not
+        touched down and the aircraft (its reference point) higher than
+        ``watch_agl_ft`` and than ``lookahead_ft`` plus a 200 ft margin for the
+        wheels below it. One node read, for a per-tick gate in the flight loop."""
+        if self._first is not None:
+            return False
+        return self._hagl.get_double_value() > self._far_ft(lookahead_ft)
+
+    def _far_ft(self, lookahead_ft: float) -> float:
+        return max(self.watch_agl_ft, lookahead_ft + 200.0)
+
     def in_window(self, lookahead_ft: float) -> bool:
         """True when per-step watching is needed: near the ground or just after touchdown."""
         if self._first is None:
