@@ -145,6 +145,23 @@ def plan_path(
         out = solved[w_ft] = height_ft - loss - u_ft / g_dirty, word, (a, b, c)
         return out
 
+    grids: dict[float, tuple[np.ndarray, np.ndarray]] = {}
+
+    def scan(hi_ft: float) -> tuple[np.ndarray, np.ndarray]:
+        """``w`` on a 33-point grid over ``[0, hi]`` and the height left there with no
+        spiral (``solve`` vectorised, for every spiral count whose bracket is ``hi``)."""
+        hit = grids.get(hi_ft)
+        if hit is None:
+            nonlocal evaluations
+            w = np.linspace(0.0, hi_ft, 33)
+            u = u_min_ft + w
+            e = e_min_ft + u
+            turn, straight = dubins.turn_straight_to_many(start_t, radius, threshold.x_ft - e * ux,
+                                                          threshold.y_ft - e * uy, threshold.heading_deg)
+            hit = grids[hi_ft] = w, height_ft - (turn / g_turn + straight / g0) - u / g_dirty
+            evaluations += len(w)
+        return hit
+
     def build(path, n_spiral, direction, w_ft, **kw):
         path = dubins.DubinsPath(path[0], path[1], radius, start_t)
         u_ft = u_min_ft + w_ft
@@ -169,7 +186,7 @@ def plan_path(
         best = None
         for n in range(n_spiral, -1, -1):
             spiral_ft = n * spiral_cost_ft
-            e_ft, path, error = _solve_extension(solve, excess0 - spiral_ft, path0, spiral_ft,
+            e_ft, path, error = _solve_extension(solve, scan, excess0 - spiral_ft, path0, spiral_ft,
                                                  spiral_cost_ft * g_dirty)
             if best is None or _preference(error) < _preference(best[3]):
                 best = (n, e_ft, path, error)
@@ -256,11 +273,12 @@ def _brent(f, a: float, b: float, fa: float, fb: float) -> float:
         fb = f(b)
 
 
-def _solve_extension(solve, left0_ft, path0, spiral_ft, first_guess_ft):
+def _solve_extension(solve, scan, left0_ft, path0, spiral_ft, first_guess_ft):
     """Smallest-effort root of ``height left(e) = 0``: bracket, then Brent's method.
 
     The shortest Dubins length can jump where the best word changes; if Brent
-    lands on such a jump the bracket is scanned for a root where it is continuous.
+    lands on such a jump the bracket is scanned for a root where it is continuous
+    (``scan(hi)``: grid and height left with no spiral, vectorised).
     """
     if left0_ft <= 1e-6:
         return 0.0, path0, left0_ft
@@ -279,11 +297,11 @@ def _solve_extension(solve, left0_ft, path0, spiral_ft, first_guess_ft):
     if abs(left - spiral_ft) <= EXACT_TOLERANCE_FT / 2:
         return e_ft, path, left - spiral_ft
     best = min([(0.0, path0, left0_ft), (e_ft, path, left - spiral_ft)], key=lambda c: _preference(c[2]))
-    grid = np.linspace(0.0, hi, 33)
-    values = [residual(e) for e in grid]
-    for a, b, fa, fb in zip(grid[:-1], grid[1:], values[:-1], values[1:]):
+    grid, left = scan(hi)
+    values = (left - spiral_ft).tolist()
+    for a, b, fa, fb in zip(grid[:-1].tolist(), grid[1:].tolist(), values[:-1], values[1:]):
         if fa > 0.0 >= fb:
-            e = _brent(residual, float(a), float(b), fa, fb)
+            e = _brent(residual, a, b, fa, fb)
             lf, *p = solve(e)
             if _preference(lf - spiral_ft) < _preference(best[2]):
                 best = (e, p, lf - spiral_ft)
