@@ -209,6 +209,34 @@ def shortest_from(start, radius_ft: float):
                 best, found = a + b + c, (a, b, c)
         return found
 
+    asin, pi = math.asin, math.pi
+    near_full = TWO_PI - 1e-6
+
+    def ccc_bound(d, turn):
+        """A lower bound (ft) on both branches of LRL (``turn = th1 - th0``) or RLR
+        (``turn = th0 - th1``) between turning circles ``d`` apart, a few
+        micro-feet low: ccc need not be tried when it is not below ``best``.
+
+        The middle arc of either branch spans ``g = 2 asin(d / 4R)`` or ``2 pi - g``
+        (the triangle of the three centres); the outer arcs (each in [0, 2 pi))
+        make up the rest of the net turn modulo 2 pi, so they sum to at least its
+        least non-negative representative. Where rounding could wrap an angle
+        (g near 0, a representative near 2 pi) the bound falls back to less.
+        """
+        q = d / four_r
+        g = 2.0 * asin(q if q < 1.0 else 1.0)
+        if g < 1e-6:
+            return 0.0
+        rest_a = m(turn + g)  # outer arcs with a middle arc of g
+        rest_b = m(turn - g)  # ... of 2 pi - g
+        if rest_a > near_full:
+            rest_a = 0.0
+        if rest_b > near_full:
+            rest_b = 0.0
+        lb = g + rest_a
+        lb_b = TWO_PI - g + rest_b
+        return (lb if lb < lb_b else lb_b) * r - 1e-6 * (r + 1.0)
+
     def lengths_to(x1, y1, h1):
         th1 = math.radians(90.0 - h1)
         rs1, rc1 = r * sin(th1), r * cos(th1)
@@ -245,12 +273,12 @@ def shortest_from(start, radius_ft: float):
             if a2 + sl + c2 < best:
                 word, a, b, c, best = "RSL", a2, sl, c2, a2 + sl + c2
         # LRL, RLR: only when the turning circles are within 4R
-        if not (d_ll > four_r or d_ll < 1e-12):
+        if not (d_ll > four_r or d_ll < 1e-12) and ccc_bound(d_ll, th1 - th0) < best:
             found = ccc("L", vllx, vlly, d_ll, l0x, l0y, l1x, l1y, th1, best)
             if found is not None:
                 word, (a, b, c) = "LRL", found
                 best = a + b + c
-        if not (d_rr > four_r or d_rr < 1e-12):
+        if not (d_rr > four_r or d_rr < 1e-12) and ccc_bound(d_rr, th0 - th1) < best:
             found = ccc("R", vrrx, vrry, d_rr, r0x, r0y, r1x, r1y, th1, best)
             if found is not None:
                 word, (a, b, c) = "RLR", found
