@@ -4,10 +4,13 @@ of the same simulated duration, side by side in one run.
 ``python -m sim.bench`` flies a hypothetical LaGuardia start planned once (open
 loop: guidance, sensor tap, recording), the 1549 scenario (replanning every
 second, estimator, recording) and the c172p engine-out scenario, then steps the
-same JSBSim model bare (``fdm.run()`` only) for the same simulated time.
+same JSBSim model bare (``fdm.run()`` only) for the same simulated time, each
+pair alternated ``REPEATS`` times: the ratio of the best times, and the median
+of the per-pair ratios.
 """
 from __future__ import annotations
 
+import statistics
 import sys
 import tempfile
 import time
@@ -17,6 +20,8 @@ from aircraft.fdm import new_fdm
 from aircraft.jsbsim_util import cut_engines
 
 ROOT = Path(__file__).resolve().parent.parent
+#: each flown scenario and its bare stepping, alternated (the machines are noisy)
+REPEATS = 3
 sys.path.insert(0, str(ROOT))
 
 
@@ -54,17 +59,22 @@ def main() -> None:
         ("c172_engine_out (c172p, closed loop)", load_scenario(ROOT / "scenarios" / "c172_engine_out.toml"),
          "closed loop", "<= 3x"),
     ]
-    print("flown scenarios (guidance, sensor tap, recording) vs bare JSBSim stepping of the same simulated "
-          "time (one run, side by side)")
+    print(f"flown scenarios (guidance, sensor tap, recording) vs bare JSBSim stepping of the same simulated "
+          f"time, alternated {REPEATS} times in one run (best and median of each)")
     with tempfile.TemporaryDirectory() as tmp:
         for label, scenario, kind, target in cases:
-            s = flown(scenario, Path(tmp) / f"{scenario.name}.rrd")
-            bare = bare_stepping_s(scenario.profile.jsbsim_model, s["sim_time_s"], scenario.alt_ft, scenario.kcas)
-            wall = s["wall_time_s"]
+            walls, bares = [], []
+            for _ in range(REPEATS):
+                s = flown(scenario, Path(tmp) / f"{scenario.name}.rrd")
+                walls.append(s["wall_time_s"])
+                bares.append(bare_stepping_s(scenario.profile.jsbsim_model, s["sim_time_s"], scenario.alt_ft,
+                                             scenario.kcas))
+            wall, bare = min(walls), min(bares)
+            ratio_med = statistics.median(w / b for w, b in zip(walls, bares))
             print(f"  {label}: {s['sim_time_s']:.0f} s simulated, outcome {s['outcome']}, {s['replans']} replans")
             print(f"    {kind} {wall:6.2f} s wall ({s['sim_time_s'] / wall:5.0f}x real time)   "
-                  f"bare stepping {bare:6.2f} s ({s['sim_time_s'] / bare:5.0f}x)   ratio {wall / bare:4.2f}x "
-                  f"(targets: >= 100x real time, ratio {target})")
+                  f"bare stepping {bare:6.2f} s ({s['sim_time_s'] / bare:5.0f}x)   ratio {wall / bare:4.2f}x best, "
+                  f"{ratio_med:4.2f}x median (targets: >= 100x real time, ratio {target})")
 
 
 if __name__ == "__main__":
