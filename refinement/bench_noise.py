@@ -34,6 +34,7 @@ NOMINAL = NoiseLevel("nominal", 8.0, 20.0, 1.5, 0.02)
 LEVELS = (
     NoiseLevel("exact", 0.0, 0.0, 0.0, 0.0),
     NoiseLevel("quantised", 0.0, 20.0, 0.0, 0.0),
+    NoiseLevel("recorder", 4.0, 4.0, 1.5, 0.02),  # the scenarios' default: 1549's recorder resolves 4 ft
     NoiseLevel("light", 5.0, 20.0, 1.0, 0.02),
     NOMINAL,
     NoiseLevel("heavy", 10.0, 20.0, 2.0, 0.05),
