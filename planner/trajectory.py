@@ -105,8 +105,8 @@ def plan_path(
     may start (0: the paper; a plan that can only turn onto it lower is unreachable).
     """
     bank_deg = check_bank_deg(bank_deg)
-    final_energy_ft = check_final_energy_ft(final_energy_ft)
-    min_final_height_ft = check_min_final_height_ft(min_final_height_ft)
+    final_energy_ft = _check_height_ft("final_energy_ft", final_energy_ft, 20000.0)  # kinetic energy height
+    min_final_height_ft = _check_height_ft("min_final_height_ft", min_final_height_ft, 5000.0)
     if search not in SEARCHES:
         raise ValueError(f"search must be one of {SEARCHES}, got {search!r}")
     if spiral not in SPIRAL_DIRECTIONS:
@@ -198,20 +198,13 @@ def plan_path(
                  arrival_error_ft=error, deficit_ft=0.0)
 
 
-def check_final_energy_ft(value: float) -> float:
-    """Validate a final energy budget (ft of kinetic energy height, >= 0)."""
+def _check_height_ft(name: str, value: float, hi_ft: float) -> float:
+    """Validate a height budget in ft, ``0 <= value <= hi_ft``; below a thousandth of a
+    foot it is none (0)."""
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
-            or not 0.0 <= value <= 20000.0:
-        raise ValueError(f"final_energy_ft must be a finite number in [0, 20000] ft, got {value!r}")
-    return float(value) if value >= 1e-3 else 0.0  # below a thousandth of a foot: none
-
-
-def check_min_final_height_ft(value: float) -> float:
-    """Validate a least final-start height (ft above the threshold, >= 0)."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
-            or not 0.0 <= value <= 5000.0:
-        raise ValueError(f"min_final_height_ft must be a finite number in [0, 5000] ft, got {value!r}")
-    return float(value) if value >= 1e-3 else 0.0  # below a thousandth of a foot: none
+            or not 0.0 <= value <= hi_ft:
+        raise ValueError(f"{name} must be a finite number in [0, {hi_ft:g}] ft, got {value!r}")
+    return float(value) if value >= 1e-3 else 0.0
 
 
 def final_energy_ft(glide_tas_kt: float, approach_tas_kt: float) -> float:

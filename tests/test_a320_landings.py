@@ -14,7 +14,7 @@ sys.path.insert(0, str(ROOT))
 
 from scenarios.hudson_1549 import scenario_data  # noqa: E402
 from scenarios.lga_hypothetical import ALTITUDES_FT, RUNWAYS, scenario_for  # noqa: E402
-from sim.loop import ClosedLoop, run_scenario  # noqa: E402
+from sim.loop import run_scenario  # noqa: E402
 from sim.scenario import load_scenario, parse_scenario  # noqa: E402
 from sim.truth import true_g0  # noqa: E402
 
@@ -41,10 +41,10 @@ def lga_g0():
 @pytest.mark.parametrize("alt_ft", ALTITUDES_FT)
 @pytest.mark.parametrize("runway", RUNWAYS)
 def test_lga_hypothetical_reachable_plans_touch_down_on_the_runway(alt_ft, runway, lga_g0):
-    scenario = scenario_for(alt_ft, runway, lga_g0[alt_ft])
-    reachable = ClosedLoop(scenario).current.reachable  # the one plan, from the start state
-    s = run_scenario(scenario)
-    if not reachable:
+    s = run_scenario(scenario_for(alt_ft, runway, lga_g0[alt_ft]))
+    first = [text for t, kind, text in s["events"] if kind == "replan" and text.startswith("first plan:")]
+    assert len(first) == 1  # the one plan, from the start state
+    if "(unreachable)" in first[0]:
         assert s["first_no_reachable_s"] == 0.0  # said at once
         pytest.skip(f"KLGA {runway} is out of reach from {alt_ft} ft (the planner says so at t = 0)")
     assert s["replans"] == 1  # planned once, flown open loop
