@@ -11,7 +11,7 @@ from planner.geo import LocalFrame
 from planner.path import Pose
 from planner.ranking import rank, safety_metrics
 from planner.runways import LandingSite
-from planner.trajectory import PlannedPath, plan_path
+from planner.trajectory import PlannedPath, plan_paths
 
 DEFAULT_BANKS_DEG = (20.0, 30.0, 45.0)
 
@@ -112,12 +112,11 @@ def plan_from_pose(
     banks = [check_bank_deg(b) for b in banks_deg]
     if not banks:
         raise ValueError("bank: give at least one bank angle in (0, 90) deg")
-    raw: list[Candidate] = []
-    for site, pose in targets:
-        for bank in banks:
-            path = plan_path(start, pose, model, bank, airspeed_kt, search=search,
-                             final_energy_ft=final_energy_ft, min_final_height_ft=min_final_height_ft)
-            raw.append(Candidate(site=site, bank_deg=bank, threshold=pose, path=path))
+    poses = [pose for _, pose in targets]
+    by_bank = [plan_paths(start, poses, model, bank, airspeed_kt, search=search, final_energy_ft=final_energy_ft,
+                          min_final_height_ft=min_final_height_ft) for bank in banks]
+    raw = [Candidate(site=site, bank_deg=bank, threshold=pose, path=paths[i])
+           for i, (site, pose) in enumerate(targets) for bank, paths in zip(banks, by_bank)]
     reachable = [c for c in raw if c.reachable]
     metrics = [safety_metrics(c.path.trajectory, (c.threshold.x_ft, c.threshold.y_ft, c.threshold.z_ft),
                               c.path.turns, c.path.extension_ft) for c in reachable]

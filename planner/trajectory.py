@@ -104,6 +104,24 @@ def plan_path(
     ``min_final_height_ft`` the least height above the threshold at which the final
     may start (0: the paper; a plan that can only turn onto it lower is unreachable).
     """
+    return plan_paths(start, (threshold,), model, bank_deg, airspeed_kt, search=search, spiral=spiral,
+                      final_energy_ft=final_energy_ft, min_final_height_ft=min_final_height_ft)[0]
+
+
+def plan_paths(
+    start: Pose,
+    thresholds,
+    model: GlideModel,
+    bank_deg: float,
+    airspeed_kt: float,
+    *,
+    search: str = "exact",
+    spiral: str = "auto",
+    final_energy_ft: float = 0.0,
+    min_final_height_ft: float = 0.0,
+) -> list[PlannedPath]:
+    """:func:`plan_path` from one ``start`` at one bank to each of ``thresholds``, in
+    order; the checks, ratios, radius and the start's turning circles are set up once."""
     bank_deg = check_bank_deg(bank_deg)
     final_energy_ft = _check_height_ft("final_energy_ft", final_energy_ft, 20000.0)  # kinetic energy height
     min_final_height_ft = _check_height_ft("min_final_height_ft", min_final_height_ft, 5000.0)
@@ -112,17 +130,44 @@ def plan_path(
     if spiral not in SPIRAL_DIRECTIONS:
         raise ValueError(f"spiral must be one of {SPIRAL_DIRECTIONS}, got {spiral!r}")
     radius = turn_radius_ft(bank_deg, airspeed_kt)
-    g_turn = model.glide_ratio(bank_deg)
-    g0 = model.glide_ratio(0.0)
     g_dirty = model.glide_ratio(0.0, DIRTY if DIRTY in model.deltas else CLEAN)
+    setup = _Setup(
+        start=start, start_t=(float(start.x_ft), float(start.y_ft), float(start.heading_deg)),
+        lengths_to=dubins.shortest_from((start.x_ft, start.y_ft, start.heading_deg), radius),
+        radius_ft=radius, bank_deg=bank_deg, g_turn=model.glide_ratio(bank_deg), g0=model.glide_ratio(0.0),
+        g_dirty=g_dirty, search=search, spiral=spiral, final_energy_ft=final_energy_ft,
+        e_min_ft=g_dirty * final_energy_ft,  # final length that only bleeds the speed off
+        u_min_ft=g_dirty * min_final_height_ft,  # final length that loses the least final height
+    )
+    return [_plan_to(setup, threshold) for threshold in thresholds]
+
+
+@dataclass(frozen=True)
+class _Setup:
+    """What :func:`plan_paths` shares between the thresholds of one start and bank."""
+
+    start: Pose
+    start_t: tuple[float, float, float]
+    lengths_to: object  # dubins.shortest_from(start, radius)
+    radius_ft: float
+    bank_deg: float
+    g_turn: float
+    g0: float
+    g_dirty: float
+    search: str
+    spiral: str
+    final_energy_ft: float
+    e_min_ft: float
+    u_min_ft: float
+
+
+def _plan_to(setup: _Setup, threshold: Pose) -> PlannedPath:
+    """The body of :func:`plan_path` for one threshold."""
+    start, start_t, lengths_to, radius = setup.start, setup.start_t, setup.lengths_to, setup.radius_ft
+    g_turn, g0, g_dirty, e_min_ft, u_min_ft = setup.g_turn, setup.g0, setup.g_dirty, setup.e_min_ft, setup.u_min_ft
     spiral_cost_ft = 2.0 * math.pi * radius / g_turn
     ux, uy = math.sin(math.radians(threshold.heading_deg)), math.cos(math.radians(threshold.heading_deg))
-    start_xyh = (start.x_ft, start.y_ft, start.heading_deg)
-    start_t = (float(start.x_ft), float(start.y_ft), float(start.heading_deg))
-    lengths_to = dubins.shortest_from(start_xyh, radius)
     height_ft = start.z_ft - threshold.z_ft
-    e_min_ft = g_dirty * final_energy_ft  # final length that only bleeds the speed off
-    u_min_ft = g_dirty * min_final_height_ft  # final length that loses the least final height
     evaluations = 0
     solved: dict[float, tuple[float, str, tuple[float, float, float]]] = {}
 
@@ -145,35 +190,29 @@ def plan_path(
         out = solved[w_ft] = height_ft - loss - u_ft / g_dirty, word, (a, b, c)
         return out
 
-    grids: dict[float, tuple[np.ndarray, np.ndarray]] = {}
+    grids: dict[float, tuple[list[float], list[float]]] = {}
 
-    def scan(hi_ft: float) -> tuple[np.ndarray, np.ndarray]:
+    def scan(hi_ft: float) -> tuple[list[float], list[float]]:
         """``w`` on a 33-point grid over ``[0, hi]`` and the height left there with no
-        spiral (``solve`` vectorised, for every spiral count whose bracket is ``hi``)."""
+        spiral (for every spiral count whose bracket is ``hi``)."""
         hit = grids.get(hi_ft)
         if hit is None:
-            nonlocal evaluations
-            w = np.linspace(0.0, hi_ft, 33)
-            u = u_min_ft + w
-            e = e_min_ft + u
-            turn, straight = dubins.turn_straight_to_many(start_t, radius, threshold.x_ft - e * ux,
-                                                          threshold.y_ft - e * uy, threshold.heading_deg)
-            hit = grids[hi_ft] = w, height_ft - (turn / g_turn + straight / g0) - u / g_dirty
-            evaluations += len(w)
+            w = np.linspace(0.0, hi_ft, 33).tolist()
+            hit = grids[hi_ft] = w, [solve(x)[0] for x in w]
         return hit
 
     def build(path, n_spiral, direction, w_ft, **kw):
         path = dubins.DubinsPath(path[0], path[1], radius, start_t)
         u_ft = u_min_ft + w_ft
         return _build(start, threshold, path, n_spiral, direction, e_min_ft + u_ft, u_ft / g_dirty,
-                      g_turn, g0, bank_deg, final_energy_ft, evaluations=evaluations, **kw)
+                      g_turn, g0, setup.bank_deg, setup.final_energy_ft, evaluations=evaluations, **kw)
 
     excess0, *path0 = solve(0.0)
     if excess0 < 0.0:
         return build(path0, 0, "", 0.0, reachable=False, arrival_error_ft=excess0, deficit_ft=-excess0)
     n_spiral = int(excess0 // spiral_cost_ft)
 
-    if search == "linear":
+    if setup.search == "linear":
         spiral_ft = n_spiral * spiral_cost_ft
         e_ft, (left, path) = 0.0, (excess0, path0)
         while left - spiral_ft > LINEAR_TOLERANCE_FT and e_ft < MAX_EXTENSION_FT:
@@ -193,7 +232,7 @@ def plan_path(
             if abs(error) <= EXACT_TOLERANCE_FT / 2:
                 break
         n_spiral, e_ft, path, error = best
-    direction = _spiral_direction(path[0], path[1], spiral) if n_spiral else ""
+    direction = _spiral_direction(path[0], path[1], setup.spiral) if n_spiral else ""
     return build(path, n_spiral, direction, e_ft, reachable=bool(error > -EXACT_TOLERANCE_FT),
                  arrival_error_ft=error, deficit_ft=0.0)
 
@@ -224,10 +263,11 @@ ROOT_XTOL_FT = 1e-4
 JUMP_WIDTH_FT = 0.01
 
 
-def _brent(f, a: float, b: float, fa: float, fb: float) -> float:
+def _brent(f, a: float, b: float, fa: float, fb: float) -> tuple[float, float | None]:
     """A root of ``f`` in ``[a, b]`` (``fa``, ``fb`` of opposite signs or zero):
     Brent's method (van Wijngaarden-Dekker-Brent), stopped by ``ROOT_FTOL_FT``,
-    ``ROOT_XTOL_FT`` or a jump (``JUMP_WIDTH_FT``); the last point evaluated."""
+    ``ROOT_XTOL_FT`` or a jump (``JUMP_WIDTH_FT``). Returns the last point evaluated
+    and, at a jump, the point across it (evaluated too), else None."""
     c, fc = b, fb
     d = e = b - a
     while True:
@@ -240,9 +280,9 @@ def _brent(f, a: float, b: float, fa: float, fb: float) -> float:
         tol1 = 4.4e-16 * abs(b) + 0.5 * ROOT_XTOL_FT
         xm = 0.5 * (c - b)
         if abs(xm) <= tol1 or abs(fb) <= ROOT_FTOL_FT:
-            return b
+            return b, None
         if abs(xm) <= 0.5 * JUMP_WIDTH_FT and abs(fc - fb) > 2.0 * abs(xm):
-            return b  # a jump
+            return b, c  # a jump
         if abs(e) >= tol1 and abs(fa) > abs(fb):
             s = fb / fa
             if a == c:
@@ -271,7 +311,10 @@ def _solve_extension(solve, scan, left0_ft, path0, spiral_ft, first_guess_ft):
 
     The shortest Dubins length can jump where the best word changes; if Brent
     lands on such a jump the bracket is scanned for a root where it is continuous
-    (``scan(hi)``: grid and height left with no spiral, vectorised).
+    (``scan(hi)``: grid and height left with no spiral). Both sides of
+    every jump found are candidates (a plan arriving high is preferred to one
+    arriving low), and a grid cell whose sign change is a jump already found is
+    not searched again: cut at the jump, neither part brackets a root.
     """
     if left0_ft <= 1e-6:
         return 0.0, path0, left0_ft
@@ -279,25 +322,35 @@ def _solve_extension(solve, scan, left0_ft, path0, spiral_ft, first_guess_ft):
     def residual(e_ft: float) -> float:
         return solve(e_ft)[0] - spiral_ft
 
+    def candidate(e_ft: float):
+        left, *path = solve(e_ft)  # evaluated already: a cache hit
+        return e_ft, path, left - spiral_ft
+
     hi = max(first_guess_ft, 1.0)
     while (f_hi := residual(hi)) > 0.0:
         if hi >= MAX_EXTENSION_FT:
-            left, *path = solve(hi)
-            return hi, path, left - spiral_ft
+            return candidate(hi)
         hi = min(2.0 * hi, MAX_EXTENSION_FT)
-    e_ft = _brent(residual, 0.0, hi, left0_ft, f_hi)
-    left, *path = solve(e_ft)
-    if abs(left - spiral_ft) <= EXACT_TOLERANCE_FT / 2:
-        return e_ft, path, left - spiral_ft
-    best = min([(0.0, path0, left0_ft), (e_ft, path, left - spiral_ft)], key=lambda c: _preference(c[2]))
+    e_ft, across = _brent(residual, 0.0, hi, left0_ft, f_hi)
+    best = candidate(e_ft)
+    if abs(best[2]) <= EXACT_TOLERANCE_FT / 2:
+        return best
+    found = [(0.0, path0, left0_ft), best]
+    jumps = []  # (lo, hi) of each jump found
+    if across is not None:
+        found.append(candidate(across))
+        jumps.append((min(e_ft, across), max(e_ft, across)))
+    best = min(found, key=lambda c: _preference(c[2]))
     grid, left = scan(hi)
-    values = (left - spiral_ft).tolist()
-    for a, b, fa, fb in zip(grid[:-1].tolist(), grid[1:].tolist(), values[:-1], values[1:]):
-        if fa > 0.0 >= fb:
-            e = _brent(residual, a, b, fa, fb)
-            lf, *p = solve(e)
-            if _preference(lf - spiral_ft) < _preference(best[2]):
-                best = (e, p, lf - spiral_ft)
+    values = [x - spiral_ft for x in left]
+    for a, b, fa, fb in zip(grid[:-1], grid[1:], values[:-1], values[1:]):
+        if fa > 0.0 >= fb and not any(a <= j_hi and j_lo <= b for j_lo, j_hi in jumps):
+            e, across = _brent(residual, a, b, fa, fb)
+            for c in (candidate(e),) if across is None else (candidate(e), candidate(across)):
+                if _preference(c[2]) < _preference(best[2]):
+                    best = c
+            if across is not None:
+                jumps.append((min(e, across), max(e, across)))
             if abs(best[2]) <= EXACT_TOLERANCE_FT / 2:
                 break
     return best
