@@ -9,7 +9,7 @@ OUT    ?= out
 
 install: $(STAMP)
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml setup.py planner/_dubins_fast.c
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e '.[test]'
@@ -29,4 +29,4 @@ bench: $(STAMP)
 	$(BIN)/python -m sim.bench
 
 clean:
-	rm -rf $(VENV) *.egg-info .pytest_cache .hypothesis $(OUT)
+	rm -rf $(VENV) *.egg-info .pytest_cache .hypothesis $(OUT) build planner/*.so

@@ -12,8 +12,17 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
+
+try:
+    from planner import _dubins_fast as _fast
+except ImportError:  # not built (a source tree never installed): the Python kernel
+    _fast = None
+
+#: True when :func:`shortest_from` runs the compiled kernel.
+COMPILED = _fast is not None
 
 TWO_PI = 2.0 * math.pi
 #: Arcs within this many radians of a full turn are taken as no turn at all:
@@ -168,6 +177,20 @@ def shortest_from(start, radius_ft: float):
     path from ``start`` to that goal, for many goals from one start (the planner's
     search moves the goal along the extended final thousands of times a second).
 
+    The compiled kernel (``planner/_dubins_fast.c``, built on install) when it is
+    there, else :func:`shortest_from_py`; both are the arithmetic of the latter.
+    """
+    if _fast is None:
+        return shortest_from_py(start, radius_ft)
+    if not (math.isfinite(radius_ft) and radius_ft > 0.0):
+        raise ValueError(f"turn radius must be finite and > 0 ft, got {radius_ft!r}")
+    x0, y0, h0 = start
+    return partial(_fast.shortest, float(x0), float(y0), float(h0), float(radius_ft))
+
+
+def shortest_from_py(start, radius_ft: float):
+    """:func:`shortest_from` in Python.
+
     The arithmetic is that of :func:`_word_lengths` followed by ``min`` over the
     total length (first of equals in ``_word_lengths`` order), inlined and with the
     start's turning circles computed once: bit for bit the same result, several
@@ -285,76 +308,6 @@ def shortest_from(start, radius_ft: float):
         return word, (float(a), float(b), float(c))
 
     return lengths_to
-
-
-def _mod2pi_array(a: np.ndarray) -> np.ndarray:
-    a = np.fmod(a, TWO_PI)
-    a[a < 0.0] += TWO_PI
-    a[a > TWO_PI - _ARC_EPS] = 0.0
-    return a
-
-
-def turn_straight_to_many(start, radius_ft: float, xs, ys, heading_deg: float) -> tuple[np.ndarray, np.ndarray]:
-    """Turning and straight length (ft) of the shortest path from ``start`` to each
-    goal ``(xs[i], ys[i], heading_deg)`` (one heading for all), vectorised.
-
-    The construction, word order and tie-breaking (first of equal totals) of
-    :func:`shortest_from`, in numpy (results may differ from it in the last bits).
-    """
-    r = float(radius_ft)
-    x0, y0, h0 = start
-    th0 = math.radians(90.0 - h0)
-    th1 = math.radians(90.0 - heading_deg)
-    xs, ys = np.asarray(xs, dtype=float), np.asarray(ys, dtype=float)
-    rs0, rc0 = r * math.sin(th0), r * math.cos(th0)
-    rs1, rc1 = r * math.sin(th1), r * math.cos(th1)
-    l0x, l0y, r0x, r0y = x0 - rs0, y0 + rc0, x0 + rs0, y0 - rc0
-    l1x, l1y, r1x, r1y = xs - rs1, ys + rc1, xs + rs1, ys - rc1
-    m = _mod2pi_array
-    n = len(xs)
-    turn = np.full((8, n), np.inf)
-    straight = np.zeros((8, n))
-    # LSL, RSR
-    for k, (cx, cy, c1x, c1y, sg) in enumerate(((l0x, l0y, l1x, l1y, 1.0), (r0x, r0y, r1x, r1y, -1.0))):
-        vx, vy = c1x - cx, c1y - cy
-        d = np.hypot(vx, vy)
-        ths = np.where(d > 1e-9, np.arctan2(vy, vx), th1)
-        turn[k] = (m(sg * (ths - th0)) * r) + (m(sg * (th1 - ths)) * r)
-        straight[k] = d
-    # LSR, RSL
-    for k, (cx, cy, c1x, c1y, sg) in ((2, (l0x, l0y, r1x, r1y, 1.0)), (3, (r0x, r0y, l1x, l1y, -1.0))):
-        vx, vy = c1x - cx, c1y - cy
-        d2 = vx * vx + vy * vy
-        ok = ~(d2 < 4.0 * r * r)
-        sl = np.sqrt(np.maximum(d2 - 4.0 * r * r, 0.0))
-        ths = np.arctan2(vy, vx) + sg * np.arctan2(2.0 * r, sl)
-        t = (m(sg * (ths - th0)) * r) + (m(sg * (ths - th1)) * r)
-        turn[k] = np.where(ok, t, np.inf)
-        straight[k] = sl
-    # LRL, RLR (both branches)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        for k, (cx, cy, c1x, c1y, outer) in ((4, (l0x, l0y, l1x, l1y, "L")), (6, (r0x, r0y, r1x, r1y, "R"))):
-            vx, vy = c1x - cx, c1y - cy
-            d = np.hypot(vx, vy)
-            ok = ~((d > 4.0 * r) | (d < 1e-12))
-            if not ok.any():
-                continue
-            h = np.sqrt(np.maximum(4.0 * r * r - d * d / 4.0, 0.0))
-            ux, uy = vx / d, vy / d
-            for j, sgn in enumerate((1.0, -1.0)):
-                c2x, c2y = cx + vx / 2 - sgn * h * uy, cy + vy / 2 + sgn * h * ux
-                w1x, w1y = (c2x - cx) / (2 * r), (c2y - cy) / (2 * r)
-                w2x, w2y = (c1x - c2x) / (2 * r), (c1y - c2y) / (2 * r)
-                if outer == "L":
-                    tha, thb = np.arctan2(w1x, -w1y), np.arctan2(-w2x, w2y)
-                    a, b, c = m(tha - th0) * r, m(tha - thb) * r, m(th1 - thb) * r
-                else:
-                    tha, thb = np.arctan2(-w1x, w1y), np.arctan2(w2x, -w2y)
-                    a, b, c = m(th0 - tha) * r, m(thb - tha) * r, m(thb - th1) * r
-                turn[k + j] = np.where(ok, a + b + c, np.inf)
-    best = np.argmin(turn + straight, axis=0)
-    cols = np.arange(n)
-    return turn[best, cols], straight[best, cols]
 
 
 def advance(x: float, y: float, th: float, letter: str, s: float, r: float):

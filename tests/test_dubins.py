@@ -199,6 +199,7 @@ def test_shortest_from_is_bit_identical_to_min_over_all_words(start, far, near, 
     expected = _reference_shortest(start, goal, r)
     assert dubins.shortest_lengths(start, goal, r) == expected
     assert dubins.shortest_from(start, r)(*goal) == expected
+    assert dubins.shortest_from_py(start, r)(*goal) == expected
     p = dubins.shortest(start, goal, r)
     assert (p.word, p.lengths_ft) == expected
 
@@ -213,3 +214,20 @@ def test_shortest_from_degenerate_cases_match_reference(goal):
 def test_shortest_from_bad_radius():
     with pytest.raises(ValueError, match="turn radius"):
         dubins.shortest_from((0, 0, 0), -1.0)
+    with pytest.raises(ValueError, match="turn radius"):
+        dubins.shortest_from_py((0, 0, 0), float("inf"))
+
+
+def test_the_compiled_kernel_is_built_and_used():
+    """The install builds planner/_dubins_fast.c; without it planning is several times slower."""
+    assert dubins.COMPILED, "planner._dubins_fast is not built: run `make install` (needs gcc and Python headers)"
+    assert dubins.shortest_from((0, 0, 0), 1000.0).func is dubins._fast.shortest
+
+
+def test_compiled_kernel_rejects_bad_arguments():
+    from planner import _dubins_fast
+
+    with pytest.raises(TypeError, match="takes 7 numbers, got 2"):
+        _dubins_fast.shortest(1.0, 2.0)
+    with pytest.raises(TypeError):
+        _dubins_fast.shortest(0, 0, 0, 1000, "north", 0, 0)

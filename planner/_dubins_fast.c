@@ -1,0 +1,211 @@
+/* The shortest Dubins path between two poses, compiled: the planner's inner loop.
+ *
+ * shortest(x0, y0, h0_deg, r, x1, y1, h1_deg) -> (word, (a, b, c)) is the
+ * arithmetic of planner.dubins.shortest_from's lengths_to line by line (the
+ * same words in the same order, first of equal totals, the same arc rounding
+ * rule, and math.hypot's algorithm), so it returns the Python reference's
+ * result bit for bit. Headings are clockwise from north in degrees, lengths in ft.
+ * Build with -ffp-contract=off: a fused multiply-add would change the bits.
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <math.h>
+
+static const double TWO_PI = 2.0 * 3.14159265358979323846;
+static const double ARC_EPS = 1e-9;   /* planner.dubins._ARC_EPS */
+static const double DEG_TO_RAD = 3.14159265358979323846 / 180.0;  /* math.radians */
+
+enum { LSL, RSR, LSR, RSL, RLR, LRL, N_WORDS };
+static const char *WORD_NAMES[N_WORDS] = {"LSL", "RSR", "LSR", "RSL", "RLR", "LRL"};
+static PyObject *words[N_WORDS];
+
+/* math.hypot(x, y) of CPython 3.11+ (Modules/mathmodule.c, vector_norm for two
+ * finite coordinates): an error-free sum of squares and a differential
+ * correction, correctly rounded in nearly all cases; libm's hypot may differ in
+ * the last bit. */
+static double py_hypot(double x, double y)
+{
+    x = fabs(x), y = fabs(y);
+    if (isnan(x) || isnan(y))
+        return isinf(x) || isinf(y) ? INFINITY : NAN;
+    double max = x > y ? x : y;
+    if (isinf(max))
+        return max;
+    if (max == 0.0)
+        return max;
+    int max_e;
+    frexp(max, &max_e);
+    if (max_e < -1023)
+        return hypot(x, y);  /* subnormal: not a distance in feet */
+    double scale = ldexp(1.0, -max_e);
+    double csum = 1.0, frac1 = 0.0, frac2 = 0.0;
+    double v[2] = {x, y};
+    for (int i = 0; i < 2; i++) {
+        double t = v[i] * scale;  /* lossless scaling */
+        double hi = t * t, lo = fma(t, t, -hi);  /* lossless squaring */
+        double s = csum + hi, err = (csum - s) + hi;  /* lossless addition */
+        csum = s;
+        frac1 += lo;
+        frac2 += err;
+    }
+    double h = sqrt(csum - 1.0 + (frac1 + frac2));
+    double hi = -h * h, lo = fma(-h, h, -hi);
+    double s = csum + hi, err = (csum - s) + hi;
+    csum = s;
+    frac1 += lo;
+    frac2 += err;
+    double t = csum - 1.0 + (frac1 + frac2);
+    h += t / (2.0 * h);  /* differential correction */
+    return h / scale;
+}
+
+static inline double mod2pi(double a)
+{
+    a = fmod(a, TWO_PI);
+    if (a < 0.0)
+        a += TWO_PI;
+    return a > TWO_PI - ARC_EPS ? 0.0 : a;
+}
+
+/* A lower bound on both branches of LRL/RLR (planner.dubins ccc_bound). */
+static double ccc_bound(double d, double turn, double r)
+{
+    const double near_full = TWO_PI - 1e-6;
+    double q = d / (4.0 * r);
+    double g = 2.0 * asin(q < 1.0 ? q : 1.0);
+    if (g < 1e-6)
+        return 0.0;
+    double rest_a = mod2pi(turn + g), rest_b = mod2pi(turn - g);
+    if (rest_a > near_full)
+        rest_a = 0.0;
+    if (rest_b > near_full)
+        rest_b = 0.0;
+    double lb = g + rest_a, lb_b = TWO_PI - g + rest_b;
+    return (lb < lb_b ? lb : lb_b) * r - 1e-6 * (r + 1.0);
+}
+
+/* The better LRL (outer 'L') or RLR branch than *best; 1 when one was found. */
+static int ccc(int left, double vx, double vy, double d, double cx0, double cy0, double c1x, double c1y,
+               double th0, double th1, double r, double *best, double out[3])
+{
+    double four_r2 = 4.0 * r * r, two_r = 2 * r;
+    double hh = four_r2 - d * d / 4.0;
+    double h = sqrt(hh > 0.0 ? hh : 0.0);
+    double ux = vx / d, uy = vy / d;
+    int found = 0;
+    for (int k = 0; k < 2; k++) {
+        double sgn = k == 0 ? 1.0 : -1.0;
+        double c2x = cx0 + vx / 2 - sgn * h * uy, c2y = cy0 + vy / 2 + sgn * h * ux;
+        double w1x = (c2x - cx0) / two_r, w1y = (c2y - cy0) / two_r;
+        double w2x = (c1x - c2x) / two_r, w2y = (c1y - c2y) / two_r;
+        double a, b, c;
+        if (left) {
+            double tha = atan2(w1x, -w1y), thb = atan2(-w2x, w2y);
+            a = mod2pi(tha - th0) * r, b = mod2pi(tha - thb) * r, c = mod2pi(th1 - thb) * r;
+        } else {
+            double tha = atan2(-w1x, w1y), thb = atan2(w2x, -w2y);
+            a = mod2pi(th0 - tha) * r, b = mod2pi(thb - tha) * r, c = mod2pi(thb - th1) * r;
+        }
+        if (a + b + c < *best) {
+            *best = a + b + c;
+            out[0] = a, out[1] = b, out[2] = c;
+            found = 1;
+        }
+    }
+    return found;
+}
+
+static int shortest_lengths(double x0, double y0, double h0, double r, double x1, double y1, double h1,
+                            double out[3])
+{
+    double th0 = (90.0 - h0) * DEG_TO_RAD, th1 = (90.0 - h1) * DEG_TO_RAD;
+    double rs0 = r * sin(th0), rc0 = r * cos(th0);
+    double l0x = x0 - rs0, l0y = y0 + rc0, r0x = x0 + rs0, r0y = y0 - rc0;
+    double rs1 = r * sin(th1), rc1 = r * cos(th1);
+    double l1x = x1 - rs1, l1y = y1 + rc1, r1x = x1 + rs1, r1y = y1 - rc1;
+    double four_r2 = 4.0 * r * r, four_r = 4.0 * r, r2 = 2.0 * r;
+    int word;
+    double a, b, c, best, a2, c2, ths;
+    /* LSL */
+    double vllx = l1x - l0x, vlly = l1y - l0y;
+    double d_ll = py_hypot(vllx, vlly);
+    ths = d_ll > 1e-9 ? atan2(vlly, vllx) : th1;
+    word = LSL, a = mod2pi(ths - th0) * r, b = d_ll, c = mod2pi(th1 - ths) * r;
+    best = a + b + c;
+    /* RSR */
+    double vrrx = r1x - r0x, vrry = r1y - r0y;
+    double d_rr = py_hypot(vrrx, vrry);
+    ths = d_rr > 1e-9 ? atan2(vrry, vrrx) : th1;
+    a2 = mod2pi(th0 - ths) * r, c2 = mod2pi(ths - th1) * r;
+    if (a2 + d_rr + c2 < best)
+        word = RSR, a = a2, b = d_rr, c = c2, best = a2 + d_rr + c2;
+    /* LSR */
+    double vx = r1x - l0x, vy = r1y - l0y;
+    double d2 = vx * vx + vy * vy;
+    if (!(d2 < four_r2)) {
+        double sl = sqrt(d2 - four_r2 > 0.0 ? d2 - four_r2 : 0.0);
+        ths = atan2(vy, vx) + atan2(r2, sl);
+        a2 = mod2pi(ths - th0) * r, c2 = mod2pi(ths - th1) * r;
+        if (a2 + sl + c2 < best)
+            word = LSR, a = a2, b = sl, c = c2, best = a2 + sl + c2;
+    }
+    /* RSL */
+    vx = l1x - r0x, vy = l1y - r0y;
+    d2 = vx * vx + vy * vy;
+    if (!(d2 < four_r2)) {
+        double sl = sqrt(d2 - four_r2 > 0.0 ? d2 - four_r2 : 0.0);
+        ths = atan2(vy, vx) - atan2(r2, sl);
+        a2 = mod2pi(th0 - ths) * r, c2 = mod2pi(th1 - ths) * r;
+        if (a2 + sl + c2 < best)
+            word = RSL, a = a2, b = sl, c = c2, best = a2 + sl + c2;
+    }
+    /* LRL, RLR: only when the turning circles are within 4R */
+    double found[3];
+    if (!(d_ll > four_r || d_ll < 1e-12) && ccc_bound(d_ll, th1 - th0, r) < best
+            && ccc(1, vllx, vlly, d_ll, l0x, l0y, l1x, l1y, th0, th1, r, &best, found))
+        word = LRL, a = found[0], b = found[1], c = found[2];
+    if (!(d_rr > four_r || d_rr < 1e-12) && ccc_bound(d_rr, th0 - th1, r) < best
+            && ccc(0, vrrx, vrry, d_rr, r0x, r0y, r1x, r1y, th0, th1, r, &best, found))
+        word = RLR, a = found[0], b = found[1], c = found[2];
+    out[0] = a, out[1] = b, out[2] = c;
+    return word;
+}
+
+static PyObject *py_shortest(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+{
+    double v[7];
+    if (nargs != 7) {
+        PyErr_Format(PyExc_TypeError, "shortest(x0, y0, h0_deg, r, x1, y1, h1_deg) takes 7 numbers, got %zd",
+                     nargs);
+        return NULL;
+    }
+    for (int i = 0; i < 7; i++) {
+        v[i] = PyFloat_AsDouble(args[i]);
+        if (v[i] == -1.0 && PyErr_Occurred())
+            return NULL;
+    }
+    double out[3];
+    int word = shortest_lengths(v[0], v[1], v[2], v[3], v[4], v[5], v[6], out);
+    return Py_BuildValue("(O(ddd))", words[word], out[0], out[1], out[2]);
+}
+
+static PyMethodDef methods[] = {
+    {"shortest", (PyCFunction)(void (*)(void))py_shortest, METH_FASTCALL,
+     "shortest(x0, y0, h0_deg, r, x1, y1, h1_deg) -> (word, (a, b, c)): the shortest Dubins path's "
+     "word and segment lengths (ft), as planner.dubins.shortest_from."},
+    {NULL, NULL, 0, NULL},
+};
+
+static struct PyModuleDef module = {
+    PyModuleDef_HEAD_INIT, "_dubins_fast", "The shortest Dubins path, compiled (see planner.dubins).", -1, methods,
+};
+
+PyMODINIT_FUNC PyInit__dubins_fast(void)
+{
+    for (int i = 0; i < N_WORDS; i++) {
+        words[i] = PyUnicode_InternFromString(WORD_NAMES[i]);
+        if (words[i] == NULL)
+            return NULL;
+    }
+    return PyModule_Create(&module);
+}

@@ -1,0 +1,7 @@
+"""The compiled part of the project (metadata is in pyproject.toml): the planner's
+Dubins kernel, planner/_dubins_fast.c, a plain CPython extension (gcc and the
+Python headers; no other build dependency)."""
+from setuptools import Extension, setup
+
+setup(ext_modules=[Extension("planner._dubins_fast", sources=["planner/_dubins_fast.c"],
+                             extra_compile_args=["-O2", "-ffp-contract=off"])])
