@@ -9,9 +9,9 @@ from dataclasses import dataclass
 from aircraft.model import GlideModel, check_bank_deg
 from planner.geo import LocalFrame
 from planner.path import Pose
-from planner.ranking import rank, safety_metrics
+from planner.ranking import rank, safety_metrics_many
 from planner.runways import LandingSite
-from planner.trajectory import PlannedPath, plan_paths
+from planner.trajectory import PlannedPath, plan_paths, sample_paths
 
 DEFAULT_BANKS_DEG = (20.0, 30.0, 45.0)
 
@@ -118,8 +118,9 @@ def plan_from_pose(
     raw = [Candidate(site=site, bank_deg=bank, threshold=pose, path=paths[i])
            for i, (site, pose) in enumerate(targets) for bank, paths in zip(banks, by_bank)]
     reachable = [c for c in raw if c.reachable]
-    metrics = [safety_metrics(c.path.trajectory, (c.threshold.x_ft, c.threshold.y_ft, c.threshold.z_ft),
-                              c.path.turns, c.path.extension_ft) for c in reachable]
+    metrics = safety_metrics_many(sample_paths([c.path for c in reachable]),
+                                  [(c.threshold.x_ft, c.threshold.y_ft, c.threshold.z_ft) for c in reachable],
+                                  [c.path.turns for c in reachable], [c.path.extension_ft for c in reachable])
     normalized, utilities, ranks = rank(metrics)
     ranked = sorted(
         (Candidate(c.site, c.bank_deg, c.threshold, c.path, m, n, u, r)

@@ -23,26 +23,43 @@ METRICS: dict[str, bool] = {
 
 def safety_metrics(traj: Trajectory, threshold_xyz_ft: Sequence[float], turns: int,
                    extension_ft: float) -> dict[str, float]:
-    """The six raw metrics of one trajectory; heights are above the threshold.
+    """The six raw metrics of one trajectory; heights are above the threshold."""
+    return safety_metrics_many([traj], [threshold_xyz_ft], [turns], [extension_ft])[0]
+
+
+def safety_metrics_many(trajs: Sequence[Trajectory], thresholds_xyz_ft, turns, extensions_ft) -> list[dict]:
+    """:func:`safety_metrics` of each trajectory, the arithmetic done in one pass.
 
     Means are sums over the point count and the length sums the chord norms,
-    summed in the same order as ``np.mean`` and ``np.linalg.norm`` do, in fewer
-    passes (this runs for every reachable candidate of every replan).
+    summed in the same order as ``np.mean`` and ``np.linalg.norm`` do, trajectory
+    by trajectory (this runs for every reachable candidate of every replan).
     """
-    pts = traj.points
-    tx, ty, tz = threshold_xyz_ft
-    n = len(pts)
-    dz = pts[:, 2] - tz
-    chords = np.diff(pts[:, :3], axis=0)
+    if not trajs:
+        return []
+    counts = [len(t.points) for t in trajs]
+    pts = trajs[0].points if len(trajs) == 1 else np.concatenate([t.points for t in trajs])
+    thr = np.asarray(thresholds_xyz_ft, dtype=float)
+    if len(trajs) > 1:
+        thr = np.repeat(thr, counts, axis=0)
+    dz = pts[:, 2] - thr[:, 2]
+    dist = np.sqrt((pts[:, 0] - thr[:, 0]) ** 2 + (pts[:, 1] - thr[:, 1]) ** 2 + dz * dz)
+    bank_over_h = np.abs(pts[:, 3]) / np.maximum(dz, HEIGHT_FLOOR_FT)
+    chords = np.diff(pts[:, :3], axis=0)  # across trajectories too: those are not summed
     chords *= chords
-    return {
-        "avg_altitude_ft": float(dz.sum() / n),
-        "avg_distance_ft": float(np.sqrt((pts[:, 0] - tx) ** 2 + (pts[:, 1] - ty) ** 2 + dz * dz).sum() / n),
-        "avg_bank_over_height": float((np.abs(pts[:, 3]) / np.maximum(dz, HEIGHT_FLOOR_FT)).sum() / n),
-        "turns": float(turns),
-        "length_ft": float(np.sqrt(chords.sum(axis=1)).sum()),
-        "extension_ft": float(extension_ft),
-    }
+    chords = np.sqrt(chords.sum(axis=1))
+    out, at = [], 0
+    for n, k, e in zip(counts, turns, extensions_ft):
+        end = at + n
+        out.append({
+            "avg_altitude_ft": float(dz[at:end].sum() / n),
+            "avg_distance_ft": float(dist[at:end].sum() / n),
+            "avg_bank_over_height": float(bank_over_h[at:end].sum() / n),
+            "turns": float(k),
+            "length_ft": float(chords[at:end - 1].sum()),
+            "extension_ft": float(e),
+        })
+        at = end
+    return out
 
 
 def normalise(values: Sequence[float], higher_is_better: bool) -> list[float]:
@@ -65,7 +82,7 @@ def rank(metric_rows: Sequence[dict[str, float]]) -> tuple[list[dict[str, float]
     normalised_cols = {name: normalise([row[name] for row in metric_rows], better)
                        for name, better in METRICS.items()}
     normalised = [{name: normalised_cols[name][i] for name in METRICS} for i in range(len(metric_rows))]
-    utilities = [float(np.mean(list(row.values()))) for row in normalised]
+    utilities = [sum(row.values()) / len(row) for row in normalised]  # np.mean's sum, in order
     order = sorted(range(len(utilities)), key=lambda i: (-utilities[i], i))
     ranks = [0] * len(utilities)
     for position, i in enumerate(order, start=1):

@@ -402,58 +402,101 @@ def sample_legs(x0: float, y0: float, z0: float, heading_deg: float, legs, radiu
     the last point of a leg at exactly its length), so the points are those of the
     leg-by-leg construction.
     """
-    r = radius_ft
-    if not legs:  # start already on the threshold pose
-        return Trajectory(points=np.array([[x0, y0, z0, 0.0]]), kinds=np.full(1, FINAL, dtype=np.int8),
-                          final_energy_ft=final_energy_ft)
+    return sample_many([(x0, y0, z0, heading_deg, legs, radius_ft, bank_deg, final_energy_ft)])[0]
+
+
+def sample_paths(paths) -> list[Trajectory]:
+    """The trajectories of many :class:`PlannedPath`: those not sampled yet in one
+    vectorised pass (the same points as one by one), kept by each path."""
+    todo = [p for p in paths if "trajectory" not in p.__dict__]
+    specs = [p._legs[:5] + (p.radius_ft, p.bank_deg, p._legs[5]) for p in todo]
+    for p, traj in zip(todo, sample_many(specs)):
+        p.__dict__["trajectory"] = traj  # what the cached property would keep
+    return [p.trajectory for p in paths]
+
+
+def sample_many(specs) -> list[Trajectory]:
+    """:func:`sample_legs` of each ``(x0, y0, z0, heading_deg, legs, radius_ft, bank_deg,
+    final_energy_ft)``, all in one vectorised pass; each trajectory's arrays are views
+    of one block."""
+    sin, cos = math.sin, math.cos
+    out: list[Trajectory | None] = []
     # Leg by leg (scalars): the step count and the constants of its points. A point
     # s ft into a leg is x = px + sg * r * sin(th + sg * s / r) + s * ux (and y alike),
     # with (px, py) the arc centre and sg = +-1 on an arc (u = 0), and the leg's start
     # and sg = 0 on a straight: the same operations as dubins.sample_segment.
     ns, ends, lengths, rows = [], [], [], []
-    x, y, z = x0, y0, z0
-    th = math.radians(90.0 - heading_deg)
-    sin, cos = math.sin, math.cos
-    total = 0  # points after the first
-    for letter, length, kind, sink_per_ft in legs:
-        n = max(1, math.ceil(length / MAX_STEP_FT - 1e-9))
-        ns.append(n)
-        lengths.append(length)
-        if letter == "S":
-            c, s_ = cos(th), sin(th)
-            rows.append((total, length / n, z, sink_per_ft, 0.0, x, y, c, s_, th, 0.0, kind))
-            x, y = x + length * c, y + length * s_
-        elif letter == "L":
-            cx, cy = x - r * sin(th), y + r * cos(th)
-            rows.append((total, length / n, z, sink_per_ft, -bank_deg, cx, cy, 0.0, 0.0, th, 1.0, kind))
-            th = th + length / r
-            x, y = cx + r * sin(th), cy - r * cos(th)
-        else:
-            cx, cy = x + r * sin(th), y - r * cos(th)
-            rows.append((total, length / n, z, sink_per_ft, bank_deg, cx, cy, 0.0, 0.0, th, -1.0, kind))
-            th = th - length / r
-            x, y = cx - r * sin(th), cy + r * cos(th)
-        z = z - length * sink_per_ft
-        total += n
-        ends.append(total)
-    first, step, zl, sink, bank, px, py, ux, uy, thl, sg, kind = np.repeat(np.array(rows).T, ns, axis=1)
+    starts, start_rows, blocks = [], [], []  # start point and kind, its row, (row, count) of each path
+    row = 0  # rows of the block so far
+    total = 0  # points after the starts so far
+    for x0, y0, z0, heading_deg, legs, r, bank_deg, final_energy_ft in specs:
+        if not legs:  # start already on the threshold pose
+            out.append(Trajectory(points=np.array([[x0, y0, z0, 0.0]]), kinds=np.full(1, FINAL, dtype=np.int8),
+                                  final_energy_ft=final_energy_ft))
+            continue
+        out.append(None)
+        x, y, z = x0, y0, z0
+        th = math.radians(90.0 - heading_deg)
+        first_leg = len(rows)
+        local = 0  # points of this path after its start
+        for letter, length, kind, sink_per_ft in legs:
+            n = max(1, math.ceil(length / MAX_STEP_FT - 1e-9))
+            ns.append(n)
+            lengths.append(length)
+            if letter == "S":
+                c, s_ = cos(th), sin(th)
+                rows.append((local, length / n, z, sink_per_ft, 0.0, x, y, c, s_, th, 0.0, kind, r))
+                x, y = x + length * c, y + length * s_
+            elif letter == "L":
+                cx, cy = x - r * sin(th), y + r * cos(th)
+                rows.append((local, length / n, z, sink_per_ft, -bank_deg, cx, cy, 0.0, 0.0, th, 1.0, kind, r))
+                th = th + length / r
+                x, y = cx + r * sin(th), cy - r * cos(th)
+            else:
+                cx, cy = x + r * sin(th), y - r * cos(th)
+                rows.append((local, length / n, z, sink_per_ft, bank_deg, cx, cy, 0.0, 0.0, th, -1.0, kind, r))
+                th = th - length / r
+                x, y = cx - r * sin(th), cy + r * cos(th)
+            z = z - length * sink_per_ft
+            local += n
+            total += n
+            ends.append(total)
+        starts.append((x0, y0, z0, rows[first_leg][4], rows[first_leg][11], final_energy_ft))
+        start_rows.append(row)
+        blocks.append((row, local + 1))
+        row += local + 1
+    if not rows:
+        return out
+    first, step, zl, sink, bank, px, py, ux, uy, thl, sg, kind, r = np.repeat(np.array(rows).T, ns, axis=1)
     s = np.arange(1, total + 1, dtype=float)
+    if len(blocks) > 1:  # count each path's points from 1
+        counts = [n - 1 for _, n in blocks]
+        s -= np.repeat(np.cumsum([0] + counts[:-1]).astype(float), counts)
     s -= first  # 1..n within each leg
     s *= step
     s[np.array(ends) - 1] = lengths  # as np.linspace: a leg's last point at exactly its length
-    points = np.empty((total + 1, 4))
-    points[0] = x0, y0, z0, rows[0][4]
     ths = s / r
     ths *= sg
     ths += thl  # th + s/r (L), th - s/r (R), th (S)
-    points[1:, 0] = px + sg * (r * np.sin(ths)) + s * ux  # L: cx + r sin, R: cx - r sin, S: x + s cos
-    points[1:, 1] = py - sg * (r * np.cos(ths)) + s * uy  # L: cy - r cos, R: cy + r cos, S: y + s sin
-    points[1:, 2] = zl - s * sink
-    points[1:, 3] = bank
-    out_kinds = np.empty(total + 1, dtype=np.int8)
-    out_kinds[0] = rows[0][11]
-    out_kinds[1:] = kind
-    return Trajectory(points=points, kinds=out_kinds, final_energy_ft=final_energy_ft)
+    leg_rows = np.ones(row, dtype=bool)
+    leg_rows[start_rows] = False
+    points = np.empty((row, 4))
+    start_pts = np.array(starts)
+    points[start_rows] = start_pts[:, :4]
+    points[leg_rows, 0] = px + sg * (r * np.sin(ths)) + s * ux  # L: cx + r sin, R: cx - r sin, S: x + s cos
+    points[leg_rows, 1] = py - sg * (r * np.cos(ths)) + s * uy  # L: cy - r cos, R: cy + r cos, S: y + s sin
+    points[leg_rows, 2] = zl - s * sink
+    points[leg_rows, 3] = bank
+    kinds = np.empty(row, dtype=np.int8)
+    kinds[start_rows] = start_pts[:, 4]
+    kinds[leg_rows] = kind
+    it = iter(zip(blocks, starts))
+    return [t if t is not None else _block(points, kinds, *next(it)) for t in out]
+
+
+def _block(points, kinds, block, start) -> Trajectory:
+    at, n = block
+    return Trajectory(points=points[at:at + n], kinds=kinds[at:at + n], final_energy_ft=start[5])
 
 
 def _thin_step(n: int, max_points: int) -> int:

@@ -4,7 +4,7 @@ import pytest
 from hypothesis import given, strategies as st
 
 from planner.path import FINAL, TURN, Trajectory
-from planner.ranking import HEIGHT_FLOOR_FT, METRICS, normalise, rank, safety_metrics
+from planner.ranking import HEIGHT_FLOOR_FT, METRICS, normalise, rank, safety_metrics, safety_metrics_many
 
 
 def test_normalise_directions_and_ties():
@@ -71,3 +71,16 @@ def test_metrics_equal_the_reference_formulas_exactly(n, seed):
     traj = Trajectory(points=pts, kinds=np.full(n, TURN))
     thr = tuple(rng.uniform(-1000, 1000, 3))
     assert safety_metrics(traj, thr, 3, 1234.5) == _reference_metrics(traj, thr, 3, 1234.5)
+
+
+@given(st.lists(st.integers(1, 400), min_size=1, max_size=8), st.integers(0, 2**32 - 1))
+def test_metrics_of_many_equal_one_by_one_exactly(sizes, seed):
+    rng = np.random.default_rng(seed)
+    trajs = [Trajectory(points=np.cumsum(rng.normal(size=(n, 4)) * [100.0, 100.0, 20.0, 10.0], axis=0),
+                        kinds=np.full(n, TURN)) for n in sizes]
+    thrs = [tuple(rng.uniform(-1000, 1000, 3)) for _ in sizes]
+    turns, ext = list(range(len(sizes))), [100.0 * i for i in range(len(sizes))]
+    many = safety_metrics_many(trajs, thrs, turns, ext)
+    assert many == [safety_metrics(t, thr, k, e) for t, thr, k, e in zip(trajs, thrs, turns, ext)]
+    assert many == [_reference_metrics(t, thr, k, e) for t, thr, k, e in zip(trajs, thrs, turns, ext)]
+    assert safety_metrics_many([], [], [], []) == []

@@ -8,7 +8,7 @@ from hypothesis import given, settings, strategies as st
 from aircraft.model import GlideModel, turn_radius_ft
 from planner import dubins
 from planner.path import FINAL, KINDS, SPIRAL, STRAIGHT, TURN, Pose
-from planner.trajectory import MAX_STEP_FT, plan_path, thinned_polylines
+from planner.trajectory import MAX_STEP_FT, plan_path, sample_paths, thinned_polylines
 
 A320 = GlideModel.with_dirty_ratio(17.25, 9.0)
 
@@ -282,6 +282,26 @@ def test_thinned_polylines_equal_thinned_sampled_trajectories(specs, max_points)
     assert counts == [len(e) for e in expected]
     assert np.array_equal(points, np.concatenate(expected))
     assert np.array_equal(paths[-1].thinned_points(max_points), expected[-1])
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.tuples(poses, st.floats(5, 60), st.floats(0, 359.99), st.sampled_from([0.0, 1179.4])),
+                min_size=1, max_size=6))
+def test_sample_paths_equals_sampling_one_by_one(specs):
+    """Ranking samples every reachable candidate of a replan in one pass: the same
+    points, kinds and energy as each path's own trajectory, bit for bit, kept by the path."""
+    def plans():
+        out = [plan_path(Pose(x, y, 20.0 + z, h), Pose(0.0, 0.0, 20.0, rwy), A320, bank, 210.0, final_energy_ft=e)
+               for (x, y, h, z), bank, rwy, e in specs]
+        return out + [plan_path(Pose(0.0, 0.0, 20.0, 90.0), Pose(0.0, 0.0, 20.0, 90.0), A320, 30, 210)]  # no legs
+
+    batch, single = plans(), plans()
+    batch[0].trajectory  # one sampled already
+    trajs = sample_paths(batch)
+    for p, q, t in zip(batch, single, trajs):
+        assert p.trajectory is t
+        assert np.array_equal(t.points, q.trajectory.points) and np.array_equal(t.kinds, q.trajectory.kinds)
+        assert t.kinds.dtype == q.trajectory.kinds.dtype and t.final_energy_ft == q.trajectory.final_energy_ft
 
 
 def test_trajectory_of_a_start_on_the_threshold_is_one_point():
