@@ -360,6 +360,8 @@ class GuidedPath:
         self.n_seg = len(allp) - 1
         #: (x, y, ux, uy, length) of each segment, for project's scan
         self._segments = list(zip(self.x, self.y, self.ux, self.uy, self.seglen))
+        self._bounds_key: tuple[int, int] | None = None  # (k, m) of project's bounds below
+        self._bounds: list[float] = []
         finals = [i for i in range(1, self.n_plan) if allk[i] == FINAL]
         #: index of the point where the planned extended final starts (None: no FINAL leg)
         self.final_start = (finals[0] - 1) if finals else None
@@ -376,13 +378,31 @@ class GuidedPath:
                 self.z[i] -= self.arrival_error_ft * (self.s[i] - self.s_final_start) / span
 
     def project(self, k: int, x: float, y: float, window_ft: float) -> tuple[int, float, float]:
-        """Closest segment j in [k, k + window]: (j, a_ft along it, cross-track e_ft + right)."""
+        """Closest segment j in [k, k + window]: (j, a_ft along it, cross-track e_ft + right).
+
+        The scan stops where no later segment of the window can be closer: segment j
+        lies within its length of its start, so it is at least |X_j - X_k| - L_j -
+        |P - X_k| from the aircraft P; the suffix minima of |X_j - X_k| - L_j are kept
+        while k and the window stay the same (the result is that of the full scan).
+        """
         S = self.s
         # segments k.. whose start lies within the window (s is non-decreasing)
         m = bisect_right(S, S[k] + window_ft, k, self.n_seg)
-        best_j, best_a, best_d2 = k, 0.0, math.inf
+        segments = self._segments[k:m]
+        if self._bounds_key != (k, m):
+            xk, yk = self.x[k], self.y[k]
+            low = [math.hypot(xj - xk, yj - yk) - lj for xj, yj, _, _, lj in segments]
+            for i in range(len(low) - 2, -1, -1):
+                if low[i + 1] < low[i]:
+                    low[i] = low[i + 1]
+            self._bounds_key, self._bounds = (k, m), low
+        bounds = self._bounds
+        stop = math.hypot(x - self.x[k], y - self.y[k]) + 1e-6  # + the closest distance so far: none nearer
+        best_j, best_a, best_d2, best_d = k, 0.0, math.inf, math.inf
         j = k
-        for xj, yj, ux, uy, lj in self._segments[k:m]:
+        for xj, yj, ux, uy, lj in segments:
+            if bounds[j - k] > stop + best_d:
+                break
             dx = x - xj
             dy = y - yj
             a = dx * ux + dy * uy
@@ -394,7 +414,7 @@ class GuidedPath:
             ey = dy - a * uy
             d2 = ex * ex + ey * ey
             if d2 < best_d2:
-                best_j, best_a, best_d2 = j, a, d2
+                best_j, best_a, best_d2, best_d = j, a, d2, math.sqrt(d2)
             j += 1
         dx, dy = x - self.x[best_j], y - self.y[best_j]
         e = dx * self.uy[best_j] - dy * self.ux[best_j]
