@@ -21,7 +21,7 @@ from aircraft.jsbsim_util import cut_engines
 
 ROOT = Path(__file__).resolve().parent.parent
 #: each flown scenario and its bare stepping, alternated (the machines are noisy)
-REPEATS = 3
+REPEATS = 5
 sys.path.insert(0, str(ROOT))
 
 
@@ -59,8 +59,11 @@ def main() -> None:
         ("c172_engine_out (c172p, closed loop)", load_scenario(ROOT / "scenarios" / "c172_engine_out.toml"),
          "closed loop", "<= 3x"),
     ]
+    from planner import dubins
+
     print(f"flown scenarios (guidance, sensor tap, recording) vs bare JSBSim stepping of the same simulated "
-          f"time, alternated {REPEATS} times in one run (best and median of each)")
+          f"time, alternated {REPEATS} times in one run (best and median of each); Dubins kernel: "
+          f"{'compiled' if dubins.COMPILED else 'Python (planner/_dubins_fast.c not built: make install)'}")
     with tempfile.TemporaryDirectory() as tmp:
         for label, scenario, kind, target in cases:
             walls, bares = [], []
