@@ -10,7 +10,7 @@ from typing import Any
 
 from aircraft.model import GlideModel
 from aircraft.profiles import PROFILES, get_profile
-from planner.geo import LocalFrame, magnetic_to_true_deg
+from planner.geo import magnetic_to_true_deg
 from planner.plan import DEFAULT_BANKS_DEG, PlanSet, StartState, plan
 from planner.runways import LandingSite, airport_runways, find_runway, load_sites, runways_within
 from planner.trajectory import SEARCHES, final_energy_ft

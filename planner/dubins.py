@@ -232,7 +232,7 @@ def shortest_from_py(start, radius_ft: float):
                 best, found = a + b + c, (a, b, c)
         return found
 
-    asin, pi = math.asin, math.pi
+    asin = math.asin
     near_full = TWO_PI - 1e-6
 
     def ccc_bound(d, turn):

@@ -392,6 +392,43 @@ def _build(start, threshold, path, n_spiral, direction, e_ft, final_drop_ft, g_t
     )
 
 
+def _leg_rows(x0: float, y0: float, z0: float, heading_deg: float, legs, r: float, bank_deg: float,
+              first: int, rows: list, ns: list) -> int:
+    """Append one row per leg of a path flown from ``(x0, y0, z0)`` on ``heading_deg``
+    (its points numbered from ``first``) and its step count; returns the points after
+    the start.
+
+    A point s ft into a leg is x = px + sg * r * sin(th + sg * s / r) + s * ux (and y
+    alike), with (px, py) the arc centre and sg = +-1 on an arc (u = 0), and the leg's
+    start and sg = 0 on a straight: the same operations as dubins.sample_segment. A
+    row is (first, step, z, sink, bank, px, py, ux, uy, th, sg, kind, r, length).
+    """
+    sin, cos = math.sin, math.cos
+    x, y, z = x0, y0, z0
+    th = math.radians(90.0 - heading_deg)
+    total = first
+    for letter, length, kind, sink_per_ft in legs:
+        n = max(1, math.ceil(length / MAX_STEP_FT - 1e-9))
+        ns.append(n)
+        if letter == "S":
+            c, s_ = cos(th), sin(th)
+            rows.append((total, length / n, z, sink_per_ft, 0.0, x, y, c, s_, th, 0.0, kind, r, length))
+            x, y = x + length * c, y + length * s_
+        elif letter == "L":
+            cx, cy = x - r * sin(th), y + r * cos(th)
+            rows.append((total, length / n, z, sink_per_ft, -bank_deg, cx, cy, 0.0, 0.0, th, 1.0, kind, r, length))
+            th = th + length / r
+            x, y = cx + r * sin(th), cy - r * cos(th)
+        else:
+            cx, cy = x + r * sin(th), y - r * cos(th)
+            rows.append((total, length / n, z, sink_per_ft, bank_deg, cx, cy, 0.0, 0.0, th, -1.0, kind, r, length))
+            th = th - length / r
+            x, y = cx - r * sin(th), cy + r * cos(th)
+        z = z - length * sink_per_ft
+        total += n
+    return total - first
+
+
 def sample_legs(x0: float, y0: float, z0: float, heading_deg: float, legs, radius_ft: float, bank_deg: float,
                 final_energy_ft: float = 0.0) -> Trajectory:
     """The trajectory of ``legs`` (letter, length_ft, kind, height loss per ft) flown
@@ -419,13 +456,8 @@ def sample_many(specs) -> list[Trajectory]:
     """:func:`sample_legs` of each ``(x0, y0, z0, heading_deg, legs, radius_ft, bank_deg,
     final_energy_ft)``, all in one vectorised pass; each trajectory's arrays are views
     of one block."""
-    sin, cos = math.sin, math.cos
     out: list[Trajectory | None] = []
-    # Leg by leg (scalars): the step count and the constants of its points. A point
-    # s ft into a leg is x = px + sg * r * sin(th + sg * s / r) + s * ux (and y alike),
-    # with (px, py) the arc centre and sg = +-1 on an arc (u = 0), and the leg's start
-    # and sg = 0 on a straight: the same operations as dubins.sample_segment.
-    ns, ends, lengths, rows = [], [], [], []
+    ns, ends, rows = [], [], []  # per leg: step count, last point (over all paths), _leg_rows row
     starts, start_rows, blocks = [], [], []  # start point and kind, its row, (row, count) of each path
     row = 0  # rows of the block so far
     total = 0  # points after the starts so far
@@ -435,30 +467,9 @@ def sample_many(specs) -> list[Trajectory]:
                                   final_energy_ft=final_energy_ft))
             continue
         out.append(None)
-        x, y, z = x0, y0, z0
-        th = math.radians(90.0 - heading_deg)
         first_leg = len(rows)
-        local = 0  # points of this path after its start
-        for letter, length, kind, sink_per_ft in legs:
-            n = max(1, math.ceil(length / MAX_STEP_FT - 1e-9))
-            ns.append(n)
-            lengths.append(length)
-            if letter == "S":
-                c, s_ = cos(th), sin(th)
-                rows.append((local, length / n, z, sink_per_ft, 0.0, x, y, c, s_, th, 0.0, kind, r))
-                x, y = x + length * c, y + length * s_
-            elif letter == "L":
-                cx, cy = x - r * sin(th), y + r * cos(th)
-                rows.append((local, length / n, z, sink_per_ft, -bank_deg, cx, cy, 0.0, 0.0, th, 1.0, kind, r))
-                th = th + length / r
-                x, y = cx + r * sin(th), cy - r * cos(th)
-            else:
-                cx, cy = x + r * sin(th), y - r * cos(th)
-                rows.append((local, length / n, z, sink_per_ft, bank_deg, cx, cy, 0.0, 0.0, th, -1.0, kind, r))
-                th = th - length / r
-                x, y = cx - r * sin(th), cy + r * cos(th)
-            z = z - length * sink_per_ft
-            local += n
+        local = _leg_rows(x0, y0, z0, heading_deg, legs, r, bank_deg, 0, rows, ns)
+        for n in ns[first_leg:]:
             total += n
             ends.append(total)
         starts.append((x0, y0, z0, rows[first_leg][4], rows[first_leg][11], final_energy_ft))
@@ -467,14 +478,15 @@ def sample_many(specs) -> list[Trajectory]:
         row += local + 1
     if not rows:
         return out
-    first, step, zl, sink, bank, px, py, ux, uy, thl, sg, kind, r = np.repeat(np.array(rows).T, ns, axis=1)
+    first, step, zl, sink, bank, px, py, ux, uy, thl, sg, kind, r, length = np.repeat(np.array(rows).T, ns, axis=1)
     s = np.arange(1, total + 1, dtype=float)
     if len(blocks) > 1:  # count each path's points from 1
         counts = [n - 1 for _, n in blocks]
         s -= np.repeat(np.cumsum([0] + counts[:-1]).astype(float), counts)
     s -= first  # 1..n within each leg
     s *= step
-    s[np.array(ends) - 1] = lengths  # as np.linspace: a leg's last point at exactly its length
+    last = np.array(ends) - 1
+    s[last] = length[last]  # as np.linspace: a leg's last point at exactly its length
     ths = s / r
     ths *= sg
     ths += thl  # th + s/r (L), th - s/r (R), th (S)
@@ -514,12 +526,12 @@ def thinned_polylines(paths, max_points: int) -> tuple[np.ndarray, list[int]]:
     """
     if max_points < 2:
         raise ValueError(f"max_points must be >= 2, got {max_points!r}")
-    sin, cos = math.sin, math.cos
     counts: list[int] = []
     sampled: list[tuple[int, np.ndarray, int, bool]] = []  # out position, points, stride, last appended
     lazy: list[tuple[int, int, float, float, float]] = []  # out position, count, start x, y, z
-    rows: list[tuple] = []  # every evaluated leg: first, step, z, sink, px, py, ux, uy, th, sg, r
-    ends: list[int] = []  # its last point, numbered over all evaluated paths
+    rows: list[tuple] = []  # every evaluated leg: its _leg_rows row ...
+    leg_ns: list[int] = []  # ... its step count ...
+    ends: list[int] = []  # ... and its last point, numbered over all evaluated paths
     picks: list[np.ndarray] = []  # evaluated points (after each start), numbered the same way
     pos = 0  # rows of the output so far
     off = 0  # points (after the start) of the evaluated paths so far
@@ -533,29 +545,9 @@ def thinned_polylines(paths, max_points: int) -> tuple[np.ndarray, list[int]]:
             sampled.append((pos, traj.points, step, last))
         else:
             x0, y0, z0, heading_deg, legs, _ = p._legs
-            r = p.radius_ft
-            x, y, z = x0, y0, z0
-            th = math.radians(90.0 - heading_deg)
-            total = off
-            for letter, length, kind, sink_per_ft in legs:  # as sample_legs
-                n = max(1, math.ceil(length / MAX_STEP_FT - 1e-9))
-                if letter == "S":
-                    c, s_ = cos(th), sin(th)
-                    rows.append((total, length / n, z, sink_per_ft, x, y, c, s_, th, 0.0, r, length))
-                    x, y = x + length * c, y + length * s_
-                elif letter == "L":
-                    cx, cy = x - r * sin(th), y + r * cos(th)
-                    rows.append((total, length / n, z, sink_per_ft, cx, cy, 0.0, 0.0, th, 1.0, r, length))
-                    th = th + length / r
-                    x, y = cx + r * sin(th), cy - r * cos(th)
-                else:
-                    cx, cy = x + r * sin(th), y - r * cos(th)
-                    rows.append((total, length / n, z, sink_per_ft, cx, cy, 0.0, 0.0, th, -1.0, r, length))
-                    th = th - length / r
-                    x, y = cx - r * sin(th), cy + r * cos(th)
-                z = z - length * sink_per_ft
-                total += n
-                ends.append(total)
+            total = off + _leg_rows(x0, y0, z0, heading_deg, legs, p.radius_ft, p.bank_deg, off, rows, leg_ns)
+            for n in leg_ns[len(ends):]:
+                ends.append((ends[-1] if ends else 0) + n)
             n = total - off + 1
             step = _thin_step(n, max_points)
             if n > 1:
@@ -579,7 +571,7 @@ def thinned_polylines(paths, max_points: int) -> tuple[np.ndarray, list[int]]:
             g = np.concatenate(picks)
             ends_a = np.array(ends)
             leg = np.searchsorted(ends_a, g, side="left")
-            first, step, zl, sink, px, py, ux, uy, thl, sg, r, length = np.array(rows)[leg].T
+            first, step, zl, sink, _, px, py, ux, uy, thl, sg, _, r, length = np.array(rows)[leg].T
             s = g.astype(float)
             s -= first  # 1..n within each leg
             s *= step

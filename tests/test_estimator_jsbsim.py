@@ -2,7 +2,6 @@
 noise, the estimate is within 3 % of the aircraft's true g0 (A320G, A320G with
 extra drag, c172p). True g0: measured in still air at the same speed and
 weight, as distance over height lost at the held calibrated airspeed."""
-import math
 
 import numpy as np
 import pytest
