@@ -1,6 +1,7 @@
 """Dubins paths: end poses, optimality against an independent sampled construction,
 and the degenerate cases the paper's version fails on."""
 import math
+from functools import partial
 
 import numpy as np
 import pytest
@@ -231,3 +232,18 @@ def test_compiled_kernel_rejects_bad_arguments():
         _dubins_fast.shortest(1.0, 2.0)
     with pytest.raises(TypeError):
         _dubins_fast.shortest(0, 0, 0, 1000, "north", 0, 0)
+
+
+def test_without_the_compiled_kernel_the_python_one_gives_the_same_plans(monkeypatch):
+    from planner.path import Pose
+    from planner.trajectory import plan_path
+    from aircraft.model import GlideModel
+
+    model = GlideModel.with_dirty_ratio(17.25, 9.0)
+    args = (Pose(-20000, 30000, 6000, 180), Pose(0, 0, 20, 44), model, 30, 210)
+    compiled = plan_path(*args, final_energy_ft=1179.4)
+    monkeypatch.setattr(dubins, "_fast", None)
+    assert not isinstance(dubins.shortest_from((0, 0, 0), 1000.0), partial)
+    python = plan_path(*args, final_energy_ft=1179.4)
+    assert (python.arrival_error_ft, python.extension_ft, python.dubins) == (
+        compiled.arrival_error_ft, compiled.extension_ft, compiled.dubins)
