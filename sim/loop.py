@@ -394,7 +394,6 @@ class ClosedLoop:
                               f"mode {self.flight.guidance.mode}")
                 next_report += 30.0
         result = self.flight.result()
-        wall = time.perf_counter() - t_wall
         td = result.touchdown
         if td is not None and result.outcome == LANDED:
             self._event(td.t_s, "touchdown",
@@ -402,6 +401,7 @@ class ClosedLoop:
                         f"sink {td.sink_fps:.1f} ft/s")
         if self.recorder is not None:
             self.recorder.close()
+        wall = time.perf_counter() - t_wall  # the recording finished included
         return self.summary(result, wall)
 
     def summary(self, result, wall_s: float) -> dict:
