@@ -12,6 +12,7 @@ install: $(STAMP)
 $(STAMP): pyproject.toml setup.py planner/_dubins_fast.c
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
+	rm -f planner/_dubins_fast*.so  # a failed rebuild must not leave the old kernel loaded
 	$(BIN)/python -m pip install --quiet -e '.[test]'
 	touch $(STAMP)
 

@@ -1,14 +1,17 @@
 /* The shortest Dubins path between two poses, compiled: the planner's inner loop.
  *
  * shortest(x0, y0, h0_deg, r, x1, y1, h1_deg) -> (word, (a, b, c)) is the
- * arithmetic of planner.dubins.shortest_from's lengths_to line by line (the
+ * arithmetic of planner.dubins.shortest_from_py's lengths_to line by line (the
  * same words in the same order, first of equal totals, the same arc rounding
- * rule, and math.hypot's algorithm), so it returns the Python reference's
- * result bit for bit. Headings are clockwise from north in degrees, lengths in ft.
+ * rule, Python's max(x, 0.0) for NaN, math.hypot's algorithm), so for float
+ * arguments it returns the Python reference's result bit for bit (the Python
+ * kernel computes float32 arguments in float32; this one in double). Headings
+ * are clockwise from north in degrees, lengths in ft.
  * Build with -ffp-contract=off: a fused multiply-add would change the bits.
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
+#include <float.h>
 #include <math.h>
 
 static const double TWO_PI = 2.0 * 3.14159265358979323846;
@@ -19,8 +22,22 @@ enum { LSL, RSR, LSR, RSL, RLR, LRL, N_WORDS };
 static const char *WORD_NAMES[N_WORDS] = {"LSL", "RSR", "LSR", "RSL", "RLR", "LRL"};
 static PyObject *words[N_WORDS];
 
+static PyObject *math_hypot;  /* math.hypot, for subnormal coordinates */
+
+static double subnormal_hypot(double x, double y)
+{
+    PyObject *h = PyObject_CallFunction(math_hypot, "dd", x, y);
+    if (h == NULL) {
+        PyErr_Clear();
+        return NAN;
+    }
+    double v = PyFloat_AsDouble(h);
+    Py_DECREF(h);
+    return v;
+}
+
 /* math.hypot(x, y) of CPython 3.11+ (Modules/mathmodule.c, vector_norm for two
- * finite coordinates): an error-free sum of squares and a differential
+ * normal coordinates): an error-free sum of squares and a differential
  * correction, correctly rounded in nearly all cases; libm's hypot may differ in
  * the last bit. */
 static double py_hypot(double x, double y)
@@ -35,8 +52,8 @@ static double py_hypot(double x, double y)
         return max;
     int max_e;
     frexp(max, &max_e);
-    if (max_e < -1023)
-        return hypot(x, y);  /* subnormal: not a distance in feet */
+    if (max_e < -1023)  /* subnormal: not a distance in feet; math.hypot itself */
+        return subnormal_hypot(x, y);
     double scale = ldexp(1.0, -max_e);
     double csum = 1.0, frac1 = 0.0, frac2 = 0.0;
     double v[2] = {x, y};
@@ -57,6 +74,12 @@ static double py_hypot(double x, double y)
     double t = csum - 1.0 + (frac1 + frac2);
     h += t / (2.0 * h);  /* differential correction */
     return h / scale;
+}
+
+/* Python's max(x, 0.0): x unless 0.0 > x (NaN stays NaN). */
+static inline double py_max0(double x)
+{
+    return 0.0 > x ? 0.0 : x;
 }
 
 static inline double mod2pi(double a)
@@ -89,8 +112,7 @@ static int ccc(int left, double vx, double vy, double d, double cx0, double cy0,
                double th0, double th1, double r, double *best, double out[3])
 {
     double four_r2 = 4.0 * r * r, two_r = 2 * r;
-    double hh = four_r2 - d * d / 4.0;
-    double h = sqrt(hh > 0.0 ? hh : 0.0);
+    double h = sqrt(py_max0(four_r2 - d * d / 4.0));
     double ux = vx / d, uy = vy / d;
     int found = 0;
     for (int k = 0; k < 2; k++) {
@@ -143,7 +165,7 @@ static int shortest_lengths(double x0, double y0, double h0, double r, double x1
     double vx = r1x - l0x, vy = r1y - l0y;
     double d2 = vx * vx + vy * vy;
     if (!(d2 < four_r2)) {
-        double sl = sqrt(d2 - four_r2 > 0.0 ? d2 - four_r2 : 0.0);
+        double sl = sqrt(py_max0(d2 - four_r2));
         ths = atan2(vy, vx) + atan2(r2, sl);
         a2 = mod2pi(ths - th0) * r, c2 = mod2pi(ths - th1) * r;
         if (a2 + sl + c2 < best)
@@ -153,7 +175,7 @@ static int shortest_lengths(double x0, double y0, double h0, double r, double x1
     vx = l1x - r0x, vy = l1y - r0y;
     d2 = vx * vx + vy * vy;
     if (!(d2 < four_r2)) {
-        double sl = sqrt(d2 - four_r2 > 0.0 ? d2 - four_r2 : 0.0);
+        double sl = sqrt(py_max0(d2 - four_r2));
         ths = atan2(vy, vx) - atan2(r2, sl);
         a2 = mod2pi(th0 - ths) * r, c2 = mod2pi(th1 - ths) * r;
         if (a2 + sl + c2 < best)
@@ -184,6 +206,10 @@ static PyObject *py_shortest(PyObject *self, PyObject *const *args, Py_ssize_t n
         if (v[i] == -1.0 && PyErr_Occurred())
             return NULL;
     }
+    if (isinf(v[2]) || isinf(v[6])) {  /* math.sin of the heading: as the Python kernel */
+        PyErr_SetString(PyExc_ValueError, "math domain error");
+        return NULL;
+    }
     double out[3];
     int word = shortest_lengths(v[0], v[1], v[2], v[3], v[4], v[5], v[6], out);
     return Py_BuildValue("(O(ddd))", words[word], out[0], out[1], out[2]);
@@ -202,6 +228,13 @@ static struct PyModuleDef module = {
 
 PyMODINIT_FUNC PyInit__dubins_fast(void)
 {
+    PyObject *math = PyImport_ImportModule("math");
+    if (math == NULL)
+        return NULL;
+    math_hypot = PyObject_GetAttrString(math, "hypot");
+    Py_DECREF(math);
+    if (math_hypot == NULL)
+        return NULL;
     for (int i = 0; i < N_WORDS; i++) {
         words[i] = PyUnicode_InternFromString(WORD_NAMES[i]);
         if (words[i] == NULL)

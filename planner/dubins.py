@@ -178,7 +178,8 @@ def shortest_from(start, radius_ft: float):
     search moves the goal along the extended final thousands of times a second).
 
     The compiled kernel (``planner/_dubins_fast.c``, built on install) when it is
-    there, else :func:`shortest_from_py`; both are the arithmetic of the latter.
+    there, else :func:`shortest_from_py`: the same results for float arguments,
+    given positionally (the compiled one computes numpy float32 in double).
     """
     if _fast is None:
         return shortest_from_py(start, radius_ft)

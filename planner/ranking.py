@@ -37,6 +37,8 @@ def safety_metrics_many(trajs: Sequence[Trajectory], thresholds_xyz_ft, turns, e
     if not trajs:
         return []
     counts = [len(t.points) for t in trajs]
+    if not len(thresholds_xyz_ft) == len(turns) == len(extensions_ft) == len(trajs):
+        raise ValueError("safety_metrics_many: one threshold, turn count and extension per trajectory")
     pts = trajs[0].points if len(trajs) == 1 else np.concatenate([t.points for t in trajs])
     thr = np.asarray(thresholds_xyz_ft, dtype=float)
     if len(trajs) > 1:
@@ -48,7 +50,7 @@ def safety_metrics_many(trajs: Sequence[Trajectory], thresholds_xyz_ft, turns, e
     chords *= chords
     chords = np.sqrt(chords.sum(axis=1))
     out, at = [], 0
-    for n, k, e in zip(counts, turns, extensions_ft):
+    for n, k, e in zip(counts, turns, extensions_ft, strict=True):
         end = at + n
         out.append({
             "avg_altitude_ft": float(dz[at:end].sum() / n),

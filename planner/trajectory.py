@@ -313,8 +313,7 @@ def _solve_extension(solve, scan, left0_ft, path0, spiral_ft, first_guess_ft):
     lands on such a jump the bracket is scanned for a root where it is continuous
     (``scan(hi)``: grid and height left with no spiral). Both sides of
     every jump found are candidates (a plan arriving high is preferred to one
-    arriving low), and a grid cell whose sign change is a jump already found is
-    not searched again: cut at the jump, neither part brackets a root.
+    arriving low).
     """
     if left0_ft <= 1e-6:
         return 0.0, path0, left0_ft
@@ -336,21 +335,17 @@ def _solve_extension(solve, scan, left0_ft, path0, spiral_ft, first_guess_ft):
     if abs(best[2]) <= EXACT_TOLERANCE_FT / 2:
         return best
     found = [(0.0, path0, left0_ft), best]
-    jumps = []  # (lo, hi) of each jump found
     if across is not None:
         found.append(candidate(across))
-        jumps.append((min(e_ft, across), max(e_ft, across)))
     best = min(found, key=lambda c: _preference(c[2]))
     grid, left = scan(hi)
     values = [x - spiral_ft for x in left]
     for a, b, fa, fb in zip(grid[:-1], grid[1:], values[:-1], values[1:]):
-        if fa > 0.0 >= fb and not any(a <= j_hi and j_lo <= b for j_lo, j_hi in jumps):
+        if fa > 0.0 >= fb:  # searched even where it holds a jump found already: a root may lie beside it
             e, across = _brent(residual, a, b, fa, fb)
             for c in (candidate(e),) if across is None else (candidate(e), candidate(across)):
                 if _preference(c[2]) < _preference(best[2]):
                     best = c
-            if across is not None:
-                jumps.append((min(e, across), max(e, across)))
             if abs(best[2]) <= EXACT_TOLERANCE_FT / 2:
                 break
     return best

@@ -226,12 +226,33 @@ def test_the_compiled_kernel_is_built_and_used():
 
 
 def test_compiled_kernel_rejects_bad_arguments():
-    from planner import _dubins_fast
-
+    fast = pytest.importorskip("planner._dubins_fast")
     with pytest.raises(TypeError, match="takes 7 numbers, got 2"):
-        _dubins_fast.shortest(1.0, 2.0)
+        fast.shortest(1.0, 2.0)
     with pytest.raises(TypeError):
-        _dubins_fast.shortest(0, 0, 0, 1000, "north", 0, 0)
+        fast.shortest(0, 0, 0, 1000, "north", 0, 0)
+    with pytest.raises(ValueError, match="math domain error"):  # as math.sin of the heading in Python
+        fast.shortest(0, 0, float("inf"), 1000, 0, 0, 0)
+
+
+@pytest.mark.parametrize("args", [
+    (0, 0, 0, 1e154, 1000, 0, 180),  # 4 R^2 overflows: NaN kept as Python's max keeps it
+    (5.1392913330196e-311, -3.8536401969337e-311, 196.25827711889607, 5.397624589425e-311,
+     -2.908685380797e-311, 1.776640931636e-311, 148.60912435701323),  # subnormal lengths
+    (0, 0, 0, 1000, float("nan"), 0, 0),
+    (0, 0, float("nan"), 1000, 5000, 0, 0),
+    (1e300, -1e300, 10, 1e6, -1e300, 1e300, 350),
+    (0.0, 0.0, 0.0, 1000.0, 0.0, 0.0, 0.0),
+    (-0.0, 0.0, -0.0, 1000.0, 0.0, -0.0, 360.0),
+])
+def test_compiled_kernel_matches_python_at_the_edges(args):
+    fast = pytest.importorskip("planner._dubins_fast")
+    x0, y0, h0, r, x1, y1, h1 = args
+    want = dubins.shortest_from_py((x0, y0, h0), r)(x1, y1, h1)
+    got = fast.shortest(*map(float, args))
+    assert got[0] == want[0]
+    assert all(a == b or (math.isnan(a) and math.isnan(b)) for a, b in zip(got[1], want[1]))
+    assert [math.copysign(1, v) for v in got[1]] == [math.copysign(1, v) for v in want[1]]
 
 
 def test_without_the_compiled_kernel_the_python_one_gives_the_same_plans(monkeypatch):
