@@ -6,6 +6,7 @@ MSL (ft). Headings in this module are grid headings in that plane, clockwise fro
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -52,3 +53,9 @@ class Trajectory:
 
     def length_ft(self) -> float:
         return float(np.sum(np.linalg.norm(np.diff(self.points[:, :3], axis=0), axis=1)))
+
+
+def thin_step(n: int, max_points: int) -> int:
+    """Stride that keeps at most ``max_points`` of ``n`` points, every k-th from the
+    first with the last one added (``planner.record.thin_points``)."""
+    return 1 if n <= max_points else math.ceil((n - 1) / (max_points - 1))

@@ -26,7 +26,7 @@ import pyarrow as pa
 import rerun as rr
 import rerun.blueprint as rrb
 
-from planner.path import Pose
+from planner.path import Pose, thin_step
 
 if TYPE_CHECKING:  # planner.plan pulls the aircraft model in; only needed for types
     from planner.geo import LocalFrame
@@ -124,8 +124,7 @@ def thin_points(points: np.ndarray, max_points: int) -> np.ndarray:
         raise ValueError(f"max_points must be >= 2, got {max_points!r}")
     if n <= max_points:
         return points
-    step = math.ceil((n - 1) / (max_points - 1))
-    idx = np.arange(0, n, step)
+    idx = np.arange(0, n, thin_step(n, max_points))
     if idx[-1] != n - 1:
         idx = np.append(idx, n - 1)
     return points[idx]

@@ -31,7 +31,7 @@ import numpy as np
 
 from aircraft.model import CLEAN, DIRTY, G_KN2_PER_FT, GlideModel, check_bank_deg, turn_radius_ft
 from planner import dubins
-from planner.path import FINAL, SPIRAL, STRAIGHT, TURN, Pose, Trajectory
+from planner.path import FINAL, SPIRAL, STRAIGHT, TURN, Pose, Trajectory, thin_step
 
 #: Largest spacing between trajectory points (ft).
 MAX_STEP_FT = 100.0
@@ -473,42 +473,43 @@ def sample_many(specs) -> list[Trajectory]:
         row += local + 1
     if not rows:
         return out
-    first, step, zl, sink, bank, px, py, ux, uy, thl, sg, kind, r, length = np.repeat(np.array(rows).T, ns, axis=1)
-    s = np.arange(1, total + 1, dtype=float)
+    cols = np.repeat(np.array(rows).T, ns, axis=1)
+    g = np.arange(1, total + 1, dtype=float)
     if len(blocks) > 1:  # count each path's points from 1
         counts = [n - 1 for _, n in blocks]
-        s -= np.repeat(np.cumsum([0] + counts[:-1]).astype(float), counts)
-    s -= first  # 1..n within each leg
-    s *= step
-    last = np.array(ends) - 1
-    s[last] = length[last]  # as np.linspace: a leg's last point at exactly its length
-    ths = s / r
-    ths *= sg
-    ths += thl  # th + s/r (L), th - s/r (R), th (S)
+        g -= np.repeat(np.cumsum([0] + counts[:-1]).astype(float), counts)
     leg_rows = np.ones(row, dtype=bool)
     leg_rows[start_rows] = False
     points = np.empty((row, 4))
     start_pts = np.array(starts)
     points[start_rows] = start_pts[:, :4]
-    points[leg_rows, 0] = px + sg * (r * np.sin(ths)) + s * ux  # L: cx + r sin, R: cx - r sin, S: x + s cos
-    points[leg_rows, 1] = py - sg * (r * np.cos(ths)) + s * uy  # L: cy - r cos, R: cy + r cos, S: y + s sin
-    points[leg_rows, 2] = zl - s * sink
-    points[leg_rows, 3] = bank
+    points[leg_rows, 0], points[leg_rows, 1], points[leg_rows, 2] = _points_on_legs(g, cols, np.array(ends) - 1)
+    points[leg_rows, 3] = cols[4]  # bank
     kinds = np.empty(row, dtype=np.int8)
     kinds[start_rows] = start_pts[:, 4]
-    kinds[leg_rows] = kind
+    kinds[leg_rows] = cols[11]  # kind
     it = iter(zip(blocks, starts))
     return [t if t is not None else _block(points, kinds, *next(it)) for t in out]
+
+
+def _points_on_legs(g: np.ndarray, cols: np.ndarray, last) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """x, y, z of points numbered ``g`` (as the ``first`` of their legs counts them),
+    ``cols`` the :func:`_leg_rows` columns of each point's leg, ``last`` the points
+    that end their legs (placed at exactly its length, as np.linspace does)."""
+    first, step, zl, sink, _, px, py, ux, uy, thl, sg, _, r, length = cols
+    s = g - first  # 1..n within each leg
+    s *= step
+    s[last] = length[last]
+    ths = s / r
+    ths *= sg
+    ths += thl  # th + s/r (L), th - s/r (R), th (S)
+    # L: cx + r sin, R: cx - r sin, S: x + s cos (and y alike)
+    return px + sg * (r * np.sin(ths)) + s * ux, py - sg * (r * np.cos(ths)) + s * uy, zl - s * sink
 
 
 def _block(points, kinds, block, start) -> Trajectory:
     at, n = block
     return Trajectory(points=points[at:at + n], kinds=kinds[at:at + n], final_energy_ft=start[5])
-
-
-def _thin_step(n: int, max_points: int) -> int:
-    """Stride ``planner.record.thin_points`` keeps of ``n`` points (the last is kept too)."""
-    return 1 if n <= max_points else math.ceil((n - 1) / (max_points - 1))
 
 
 def thinned_polylines(paths, max_points: int) -> tuple[np.ndarray, list[int]]:
@@ -534,7 +535,7 @@ def thinned_polylines(paths, max_points: int) -> tuple[np.ndarray, list[int]]:
         traj = p.__dict__.get("trajectory")
         if traj is not None:
             n = len(traj.points)
-            step = _thin_step(n, max_points)
+            step = thin_step(n, max_points)
             last = (n - 1) % step != 0
             k = (n - 1) // step + 1 + last
             sampled.append((pos, traj.points, step, last))
@@ -544,7 +545,7 @@ def thinned_polylines(paths, max_points: int) -> tuple[np.ndarray, list[int]]:
             for n in leg_ns[len(ends):]:
                 ends.append((ends[-1] if ends else 0) + n)
             n = total - off + 1
-            step = _thin_step(n, max_points)
+            step = thin_step(n, max_points)
             if n > 1:
                 picks.append(np.arange(off + step, total + 1, step))
                 if (n - 1) % step:
@@ -566,19 +567,8 @@ def thinned_polylines(paths, max_points: int) -> tuple[np.ndarray, list[int]]:
             g = np.concatenate(picks)
             ends_a = np.array(ends)
             leg = np.searchsorted(ends_a, g, side="left")
-            first, step, zl, sink, _, px, py, ux, uy, thl, sg, _, r, length = np.array(rows)[leg].T
-            s = g.astype(float)
-            s -= first  # 1..n within each leg
-            s *= step
-            last = g == ends_a[leg]
-            s[last] = length[last]  # a leg's last point at exactly its length
-            ths = s / r
-            ths *= sg
-            ths += thl
-            ev = np.empty((len(s), 3))
-            ev[:, 0] = px + sg * (r * np.sin(ths)) + s * ux
-            ev[:, 1] = py - sg * (r * np.cos(ths)) + s * uy
-            ev[:, 2] = zl - s * sink
+            ev = np.empty((len(g), 3))
+            ev[:, 0], ev[:, 1], ev[:, 2] = _points_on_legs(g.astype(float), np.array(rows)[leg].T, g == ends_a[leg])
         i = 0
         for at, k, x0, y0, z0 in lazy:
             out[at] = x0, y0, z0
