@@ -172,6 +172,7 @@ def plan_from_pose(
     max_crosswind_kt: float | None = None,
     final_floor_ft: float = 0.0,
     obstacles: Sequence[Obstacle] | None = None,
+    wind_sd_fps: float = 0.0,
 ) -> PlanSet:
     """Plan to every (site, bank), rank the reachable ones (rank 1 = best).
 
@@ -194,7 +195,9 @@ def plan_from_pose(
     "Wind"), timed at ``path_tas_kt`` before the final and ``final_tas_kt`` on it (mean
     true airspeeds; default ``airspeed_kt``). Each candidate carries its head- and
     crosswind; a reachable one beyond ``max_tailwind_kt`` or ``max_crosswind_kt`` (None:
-    no limit) ranks after every one within them.
+    no limit) ranks after every one within them. ``wind_sd_fps``: the wind's 1-sigma
+    uncertainty (ft/s, per component), which a final below the least final height must
+    have to spare (``planner.trajectory``, "The least final height").
 
     Obstacles (``obstacles``; None: the shipped ones, ``planner.obstacles``): an exact plan
     whose sampled path (over the ground) passes over one less than
@@ -217,7 +220,8 @@ def plan_from_pose(
     by_bank = [plan_paths(start, poses, model, bank, airspeed_kt, search=search, final_energy_ft=final_energy_ft,
                           min_final_height_ft=min_final_height_ft, families=families,
                           start_energy_ft=start_energy_ft, wind_xy_fps=wind_xy, path_tas_kt=path_tas_kt,
-                          final_tas_kt=final_tas_kt, final_floor_ft=final_floor_ft) for bank in banks]
+                          final_tas_kt=final_tas_kt, final_floor_ft=final_floor_ft, wind_sd_fps=wind_sd_fps)
+                for bank in banks]
     components = [wind_components_kt(wind_xy, pose.heading_deg) for pose in poses]
     beyond = [(max_tailwind_kt is not None and -head > max_tailwind_kt + 1e-9)
               or (max_crosswind_kt is not None and abs(cross) > max_crosswind_kt + 1e-9) for head, cross in components]

@@ -35,12 +35,34 @@ loop announced 1549's t+24..t+40 starts 111-144 ft short of KTEB 24; all five tu
 onto the final below the margin (from t+36: 226 ft above the threshold, the final
 flown at 10.3:1) and landed.
 
+Below the margin nothing is left for the wind being other than estimated, so such a
+final must have its effect to spare (``wind_sd_fps``, the estimate's 1-sigma per
+component, ``s``): the path to the final's start is fixed over the ground, so a wind off
+by ``s`` along it changes the air distance by ``s T`` (``T`` its time), the fraction ``s /
+v`` of the path, and the height it loses by as much; the final's air length by ``s / v_f``
+of it. ``D`` must be at least the floor (and the shallowest ratio's need) plus that
+spread; a plan short of only the spread is flown as planned but not called reachable.
+1549 from t+28 in the day's 8 kt (1.9 kt uncertain at the start: 21 ft) was called
+reachable 11 ft above the floor.
+
 The start's speed: the path before the final is flown at best glide's CAS, so a start
 faster than it (``start_energy_ft`` > 0, its kinetic energy height above best
 glide's) spends that energy like height, and a slower one pays for its speed in
 height: the path is planned from ``z + start_energy_ft`` (the trajectory's heights
 are the energy-equivalent ones). Left out, 1549 from t+36 (200 KCAS at the start,
 222 KCAS 12 s later) saw its deficit swing from 109 to 268 ft and back in 15 s.
+
+The start's flight path: the path is planned on the steady glide's angle, and a start
+on another (1549's recorder states level or climbing after the bird strike; a replan in
+the dive that gains best glide's speed) bends its path to it. Bending it by ``dgamma``
+takes ``(V^2 / g) dgamma`` ft-g of lift beyond 1 g, whose induced drag (at best glide half
+the drag, ``n^2 / (2 g0)`` per ft) costs ``(V_bg^2 / g) dgamma / g0`` of energy height:
+3.5 ft a degree for the A320G, paid pulling out of a dive, gained pushing over from a
+climb (:func:`path_angle_energy_ft`, added to ``start_energy_ft`` by the loop). Left out,
+1549 from t+28 in 8 kt saw its final's start rise from 111 to 147 ft above the threshold
+in the push-over to 16 deg nose down and fall to 91 ft in the pull-out. First order only:
+the load factor's excursion squared, and a pull-out in a bank (``1 / cos^2``), cost more
+(1549 t+24..t+40: 28-50 ft in the first 20 s in all, the first-order part included).
 
 Reachable means exact (issue 10): a plan is reachable only when it arrives at
 the threshold within ``EXACT_TOLERANCE_FT`` with the final's budget honoured. A
@@ -85,7 +107,8 @@ families are tried in order (``families``; ``()`` is the paper alone):
    (``start_energy_ft``, the start's above best glide's) down to the approach speed,
    at ``r = distance / energy`` in the final's range. Arriving high (more energy than
    the steepest final dissipates) it is still the closest miss: flown straight ahead
-   it lands long, where a turn toward another runway falls short.
+   it lands long, where a turn toward another runway falls short. Like every final it
+   starts at least ``final_floor_ft`` above the threshold (below, the guidance flares).
 
 What no family closes (a start with less than one turn's worth of excess over
 the shortest path, in front of a jump, and no steeper final) stays unreachable
@@ -257,6 +280,7 @@ def plan_path(
     path_tas_kt: float | None = None,
     final_tas_kt: float | None = None,
     final_floor_ft: float = 0.0,
+    wind_sd_fps: float = 0.0,
 ) -> PlannedPath:
     """Plan from ``start`` to a landing ``threshold`` (its z is the runway elevation).
 
@@ -270,12 +294,14 @@ def plan_path(
     (module doc; ``()``: the paper's construction alone); ``wind_xy_fps`` the steady
     wind (x east, y north of the plan's frame, ft/s, the air moving toward), with
     ``path_tas_kt`` and ``final_tas_kt`` the mean true airspeeds that time the path
-    before the final and the final (module doc, "Wind").
+    before the final and the final (module doc, "Wind"); ``wind_sd_fps`` the wind's
+    1-sigma uncertainty (ft/s, per component), which a final below the least final
+    height must have to spare (module doc, "The least final height").
     """
     return plan_paths(start, (threshold,), model, bank_deg, airspeed_kt, search=search, spiral=spiral,
                       final_energy_ft=final_energy_ft, min_final_height_ft=min_final_height_ft,
                       families=families, wind_xy_fps=wind_xy_fps, path_tas_kt=path_tas_kt,
-                      final_tas_kt=final_tas_kt, final_floor_ft=final_floor_ft)[0]
+                      final_tas_kt=final_tas_kt, final_floor_ft=final_floor_ft, wind_sd_fps=wind_sd_fps)[0]
 
 
 def plan_paths(
@@ -295,6 +321,7 @@ def plan_paths(
     path_tas_kt: float | None = None,
     final_tas_kt: float | None = None,
     final_floor_ft: float = 0.0,
+    wind_sd_fps: float = 0.0,
 ) -> list[PlannedPath]:
     """:func:`plan_path` from one ``start`` at one bank to each of ``thresholds``, in
     order; the checks, ratios, radius and the start's turning circles are set up once."""
@@ -305,6 +332,9 @@ def plan_paths(
     final_energy_ft = _check_height_ft("final_energy_ft", final_energy_ft, 20000.0)  # kinetic energy height
     min_final_height_ft = _check_height_ft("min_final_height_ft", min_final_height_ft, 5000.0)
     final_floor_ft = _check_height_ft("final_floor_ft", final_floor_ft, 5000.0)
+    if isinstance(wind_sd_fps, bool) or not isinstance(wind_sd_fps, (int, float)) \
+            or not (math.isfinite(wind_sd_fps) and 0.0 <= wind_sd_fps <= 300.0):
+        raise ValueError(f"wind_sd_fps must be a finite number in [0, 300] ft/s, got {wind_sd_fps!r}")
     if search not in SEARCHES:
         raise ValueError(f"search must be one of {SEARCHES}, got {search!r}")
     if spiral not in SPIRAL_DIRECTIONS:
@@ -324,7 +354,7 @@ def plan_paths(
         model=model,
         ratio_range=model.final_ratio_range if DIRTY in model.deltas else (g_dirty, g_dirty),
         families=families, start_energy_ft=_check_energy_ft("start_energy_ft", start_energy_ft),
-        wind=_air_mass(wind_xy_fps, airspeed_kt, path_tas_kt, final_tas_kt),
+        wind=_air_mass(wind_xy_fps, airspeed_kt, path_tas_kt, final_tas_kt), wind_sd_fps=float(wind_sd_fps),
     )
     return [_plan_to(setup, threshold) for threshold in thresholds]
 
@@ -388,6 +418,7 @@ class _Setup:
     wind: _AirMass | None = None  # None: still air
     settle: object = None  # _settler(start_t, radius_ft, lengths_to): the wind intercept's fixed-point steps
     settle_step: object = None  # _settler(..., step=True): the same from the guess the lengths found predict
+    wind_sd_fps: float = 0.0  # the wind's 1-sigma uncertainty per component (a low final's spread)
 
 
 def _plan_to(setup: _Setup, threshold: Pose) -> PlannedPath:
@@ -406,23 +437,48 @@ def _below_margin(setup: _Setup, threshold: Pose, planned: PlannedPath) -> Plann
     above the threshold and has ``D + final_energy`` to dissipate, flown at ``r = e / (D +
     final_energy)``. Reachable where ``D > 0`` and ``r`` is at most the final's shallowest
     ratio (configured late; ``low_final_ft`` says how far below the margin it starts)
-    and ``D`` at least ``final_floor_ft``; else its deficit is the height missing for
-    both."""
+    and ``D`` at least ``final_floor_ft``, each with the wind's uncertainty to spare
+    (:func:`_wind_spread_ft`); else its deficit is the height missing for all of them
+    (one missing only the spare is flown as planned, unreachable)."""
     e_ft, ek = planned.extension_ft, setup.final_energy_ft
     d_ft = planned.final_height_ft - planned.deficit_ft
     hi = setup.ratio_range[1]
     need_ft = max(e_ft / hi - ek, setup.final_floor_ft, 0.0)  # the least D: configured late, above the floor
+    spread_ft, e_spread_ft = _wind_spread_ft(setup, threshold, d_ft, e_ft)
+    need_spread_ft = max((e_ft + e_spread_ft) / hi - ek, setup.final_floor_ft, 0.0) + spread_ft
     common = dict(evaluations=planned.evaluations, family="", spiral_bank_deg=planned.spiral_bank_deg or None,
                   airspeed_kt=setup.airspeed_kt, model=setup.model, wind=setup.wind)
     if d_ft <= 0.0 or d_ft < need_ft:  # the final flown at its shallowest still arrives low
         return _build(_energy_start(setup), threshold, planned.dubins, planned.spiral_turns, planned.spiral_direction,
                       e_ft, need_ft, setup.g_turn, setup.g0, setup.bank_deg, ek, reachable=False,
-                      arrival_error_ft=d_ft - need_ft, deficit_ft=need_ft - d_ft, final_ratio=hi, **common)
+                      arrival_error_ft=d_ft - need_spread_ft, deficit_ft=need_spread_ft - d_ft, final_ratio=hi,
+                      **common)
     ratio = e_ft / (d_ft + ek)
+    if d_ft < need_spread_ft:  # reachable only if the wind estimate is right: flown as planned, not called so
+        return _build(_energy_start(setup), threshold, planned.dubins, planned.spiral_turns,
+                      planned.spiral_direction, e_ft, d_ft, setup.g_turn, setup.g0, setup.bank_deg, ek,
+                      reachable=False, arrival_error_ft=d_ft - need_spread_ft, deficit_ft=need_spread_ft - d_ft,
+                      final_ratio=ratio, **common)
     low = _build(_energy_start(setup), threshold, planned.dubins, planned.spiral_turns, planned.spiral_direction, e_ft, d_ft,
                  setup.g_turn, setup.g0, setup.bank_deg, ek, reachable=True, arrival_error_ft=0.0, deficit_ft=0.0,
                  final_ratio=ratio, **{**common, "family": FINAL_RATIO})
     return replace(low, low_final_ft=setup.min_final_height_ft - d_ft) if low.reachable else low
+
+
+def _wind_spread_ft(setup: _Setup, threshold: Pose, d_ft: float, e_ft: float) -> tuple[float, float]:
+    """What one standard deviation of the wind (``wind_sd_fps`` per component) can cost a
+    plan whose final starts ``d_ft`` above the threshold: (height at the final's start, ft;
+    the final's air length, ft). The path to the final's start, fixed over the ground, is
+    flown for ``T = L / v``; a wind off by ``s`` along it changes the air distance by ``s T``,
+    the fraction ``s / v`` of the path, and the height lost before the final by as much of
+    it; the final's air length by ``s / v_final`` of it. Both 0 with no uncertainty given."""
+    sd = setup.wind_sd_fps
+    if sd <= 0.0:
+        return 0.0, 0.0
+    v_fps = setup.wind.v_fps if setup.wind is not None else setup.airspeed_kt * FPS_PER_KT
+    vf_fps = setup.wind.vf_fps if setup.wind is not None else v_fps
+    lost_ft = max(_energy_start(setup).z_ft - threshold.z_ft - d_ft, 0.0)
+    return sd / v_fps * lost_ft, sd / vf_fps * e_ft
 
 
 def _plan_at_margin(setup: _Setup, threshold: Pose) -> PlannedPath:
@@ -472,8 +528,12 @@ def _straight_in(setup: _Setup, threshold: Pose) -> PlannedPath | None:
         return None
     height_ft = start.z_ft - threshold.z_ft
     kinetic_ft = setup.final_energy_ft + setup.start_energy_ft
-    if height_ft <= 0.0 or kinetic_ft < 0.0:
-        return None  # at or below the threshold, or slower than the approach speed already
+    if height_ft <= 0.0 or kinetic_ft < 0.0 or height_ft < setup.final_floor_ft:
+        # at or below the threshold, slower than the approach speed already, or below the least
+        # height a final can start at (the guidance flares there: 1549 from t+40 in 8 kt turned onto
+        # KTEB 24's final 93 ft above it at 214 KCAS, 2.6 nm out, was called reachable, flared at
+        # once and floated to the ground 9,400 ft short)
+        return None
     energy_ft = height_ft + kinetic_ft
     lo, hi = setup.ratio_range
     r = dist_ft / energy_ft
@@ -913,6 +973,18 @@ def final_energy_ft(glide_tas_kt: float, approach_tas_kt: float) -> float:
         if not isinstance(v, (int, float)) or not math.isfinite(v) or not 0.0 < v < 1000.0:
             raise ValueError(f"{name} must be a finite true airspeed in (0, 1000) kt, got {v!r}")
     return max(glide_tas_kt ** 2 - approach_tas_kt ** 2, 0.0) / (2.0 * G_KN2_PER_FT)
+
+
+def path_angle_energy_ft(path_angle_deg: float, glide_ratio: float, glide_tas_kt: float) -> float:
+    """Energy height (ft) a start on the flight-path angle ``path_angle_deg`` (+ climbing)
+    gains (+) or pays (-) taking up the steady glide's, ``-atan(1 / glide_ratio)`` (module
+    doc, "The start's flight path")."""
+    for name, v, lo, hi in (("path_angle_deg", path_angle_deg, -90.0, 90.0), ("glide_ratio", glide_ratio, 1.0, 100.0),
+                            ("glide_tas_kt", glide_tas_kt, 1.0, 1000.0)):
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and lo <= v <= hi):
+            raise ValueError(f"{name} must be a finite number in [{lo:g}, {hi:g}], got {v!r}")
+    bend_rad = math.radians(path_angle_deg) + math.atan(1.0 / glide_ratio)
+    return glide_tas_kt ** 2 / G_KN2_PER_FT * bend_rad / glide_ratio
 
 
 #: Brent's method stops once the arrival is this close (ft): far inside EXACT_TOLERANCE_FT.

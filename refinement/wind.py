@@ -85,6 +85,15 @@ class WindEstimate:
     east_var_fps2: float | None = None
     north_east_cov_fps2: float | None = None
 
+    def largest_sd_fps(self) -> float:
+        """1-sigma uncertainty of the wind's component in its worst-known direction (ft/s):
+        the square root of the covariance's larger eigenvalue; the speed's uncertainty
+        where no covariance is carried."""
+        nv, ev, c = self.north_var_fps2, self.east_var_fps2, self.north_east_cov_fps2
+        if nv is None or ev is None or c is None:
+            return self.speed_sd_kt * FPS_PER_KT
+        return math.sqrt(max(0.5 * (nv + ev) + math.hypot(0.5 * (nv - ev), c), 0.0))
+
     def var_along_fps2(self, north: float, east: float) -> float:
         """Variance of the wind's component along the horizontal direction (north, east)."""
         if self.north_var_fps2 is None or self.east_var_fps2 is None or self.north_east_cov_fps2 is None:
