@@ -49,7 +49,7 @@ def test_recording_contents(c172_run):
     rrd = out / "c172_engine_out.rrd"
     summary = summarize_rrd(rrd)
     kinds = [e["kind"] for e in summary["events"]]
-    assert kinds[0] == "replan" and "touchdown" in kinds and "config" in kinds
+    assert kinds[:2] == ["wind", "replan"] and "touchdown" in kinds and "config" in kinds  # planned in the wind at t = 0
     assert summary["replans"] == s["replans"]
     assert any("runways/KCDW_04" in e for e in summary["entities"])
     t, alt = scalar_series(rrd, "plots/altitude_ft")

@@ -31,13 +31,13 @@ def test_headwind_landing_within_tolerance():
 
 
 def test_tailwind_runway_rejected_and_crosswind_landing_within_tolerance():
-    """25 kt from 315: the still-air first plan is KLGA 13, a 25 kt tailwind (the A320's
-    limit is 10); once the wind is estimated the loop leaves it and lands on a runway within
-    the limits, here with 20+ kt across."""
+    """25 kt from 315: KLGA 13 is a 25 kt tailwind (the A320's limit is 10; planned in still
+    air it was the first plan); planned from the start in the wind the navigation system
+    measures, the loop never flies it and lands on a runway within the limits, here with
+    20+ kt across."""
     loop, s, head, cross = _fly(180.0, 315.0, 25.0)
-    first = loop.log.chosen[0]
-    assert first[1] == "KLGA 13"
-    assert any(kind == "wind" for _, kind, _ in s.events)
+    assert all(site != "KLGA 13" for _, site, _, _ in loop.log.chosen)
+    assert s.events[0][:2] == (0.0, "wind")
     assert s.runway != "13" and head >= -10.0
     assert s.outcome == "landed" and s.within_tolerance, s.outcome
     assert abs(cross) >= 20.0
