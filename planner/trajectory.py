@@ -52,18 +52,6 @@ height: the path is planned from ``z + start_energy_ft`` (the trajectory's heigh
 are the energy-equivalent ones). Left out, 1549 from t+36 (200 KCAS at the start,
 222 KCAS 12 s later) saw its deficit swing from 109 to 268 ft and back in 15 s.
 
-The start's flight path: the path is planned on the steady glide's angle, and a start
-on another (1549's recorder states level or climbing after the bird strike; a replan in
-the dive that gains best glide's speed) bends its path to it. Bending it by ``dgamma``
-takes ``(V^2 / g) dgamma`` ft-g of lift beyond 1 g, whose induced drag (at best glide half
-the drag, ``n^2 / (2 g0)`` per ft) costs ``(V_bg^2 / g) dgamma / g0`` of energy height:
-3.5 ft a degree for the A320G, paid pulling out of a dive, gained pushing over from a
-climb (:func:`path_angle_energy_ft`, added to ``start_energy_ft`` by the loop). Left out,
-1549 from t+28 in 8 kt saw its final's start rise from 111 to 147 ft above the threshold
-in the push-over to 16 deg nose down and fall to 91 ft in the pull-out. First order only:
-the load factor's excursion squared, and a pull-out in a bank (``1 / cos^2``), cost more
-(1549 t+24..t+40: 28-50 ft in the first 20 s in all, the first-order part included).
-
 Reachable means exact (issue 10): a plan is reachable only when it arrives at
 the threshold within ``EXACT_TOLERANCE_FT`` with the final's budget honoured. A
 plan flown high overflies the runway, so one that can only arrive high is not
@@ -973,18 +961,6 @@ def final_energy_ft(glide_tas_kt: float, approach_tas_kt: float) -> float:
         if not isinstance(v, (int, float)) or not math.isfinite(v) or not 0.0 < v < 1000.0:
             raise ValueError(f"{name} must be a finite true airspeed in (0, 1000) kt, got {v!r}")
     return max(glide_tas_kt ** 2 - approach_tas_kt ** 2, 0.0) / (2.0 * G_KN2_PER_FT)
-
-
-def path_angle_energy_ft(path_angle_deg: float, glide_ratio: float, glide_tas_kt: float) -> float:
-    """Energy height (ft) a start on the flight-path angle ``path_angle_deg`` (+ climbing)
-    gains (+) or pays (-) taking up the steady glide's, ``-atan(1 / glide_ratio)`` (module
-    doc, "The start's flight path")."""
-    for name, v, lo, hi in (("path_angle_deg", path_angle_deg, -90.0, 90.0), ("glide_ratio", glide_ratio, 1.0, 100.0),
-                            ("glide_tas_kt", glide_tas_kt, 1.0, 1000.0)):
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and lo <= v <= hi):
-            raise ValueError(f"{name} must be a finite number in [{lo:g}, {hi:g}], got {v!r}")
-    bend_rad = math.radians(path_angle_deg) + math.atan(1.0 / glide_ratio)
-    return glide_tas_kt ** 2 / G_KN2_PER_FT * bend_rad / glide_ratio
 
 
 #: Brent's method stops once the arrival is this close (ft): far inside EXACT_TOLERANCE_FT.

@@ -19,6 +19,7 @@ model no longer describes what is flown.
 """
 from __future__ import annotations
 
+import copy
 import math
 import time
 from collections.abc import Callable
@@ -32,7 +33,7 @@ from core.units import FPS_PER_KT
 from planner.path import Pose
 from planner.plan import PlanSet, low_final_text, plan_from_pose, site_pose
 from planner.selection import Decision, PlanSelector, Progress, SelectionSettings
-from planner.trajectory import final_energy_ft, path_angle_energy_ft
+from planner.trajectory import final_energy_ft
 from planner.uncertainty import RANK_SUCCESS, rank_by_success
 from planner.suitability import exclusion_note, unsuitable_reason
 from refinement import AltitudeAirspeedFilter
@@ -142,10 +143,8 @@ class ClosedLoop:
         self.flight = Flight(session_config(scenario, first.site.elevation_ft), first.path.trajectory,
                              self.frame, runway_of(first.site), self.profile, sensor_tap=sensor_tap(scenario),
                              timeout_s=self._time_limit_s(scenario))
-        self._start_wind()
         provisional = first
-        st0 = self.flight.session.state()
-        plans = self._review_off_airport(0.0, self._plan(start, 0.0, start_tas, path_angle_deg(st0)))
+        plans = self._review_off_airport(0.0, self._plan(start, 0.0, start_tas, wind=self._start_wind()))
         first = plans.best or plans.closest_miss
         if first.path is not provisional.path:
             self.flight.retarget(first.path.trajectory, first.site if first.site != provisional.site else None)
@@ -195,7 +194,7 @@ class ClosedLoop:
             return
         if not self.scenario.replan:
             return
-        plans = self._plan(self._pose(obs), obs.t_s, obs.state.ktas, path_angle_deg(obs.state))
+        plans = self._plan(self._pose(obs), obs.t_s, obs.state.ktas)
         plans = self._review_off_airport(obs.t_s, plans)
         st = obs.status
         previous = self.current
@@ -285,27 +284,25 @@ class ClosedLoop:
         x, y, _ = self.frame.to_local(st.lat_deg, st.lon_deg, st.h_msl_ft)
         return Pose(x, y, st.h_msl_ft, self.frame.true_to_grid_deg(st.lat_deg, st.lon_deg, st.air_track_true_deg))
 
-    def _plan(self, start: Pose, t_s: float, tas_kt: float | None = None, path_angle: float | None = None,
-              count: bool = True) -> PlanSet:
-        """Plan from ``start`` flown at true airspeed ``tas_kt`` (default best glide's) on the
-        flight-path angle ``path_angle`` (deg, + up; default the glide's); ``count``: a replan
-        of the log (not the provisional plan the flight is built on)."""
+    def _plan(self, start: Pose, t_s: float, tas_kt: float | None = None, count: bool = True,
+              wind: WindEstimator | None = None) -> PlanSet:
+        """Plan from ``start`` flown at true airspeed ``tas_kt`` (default best glide's);
+        ``count``: a replan of the log (not the provisional plan the flight is built on);
+        ``wind``: the wind estimator to plan with (default the loop's)."""
         airspeed = planning_tas_kt(self.profile.best_glide_kt, max(start.z_ft, 0.0))
         self.log.replans += 1 if count else 0
         model = self.model.at_held_cas(self.profile.best_glide_kt, start.z_ft, self._mean_elevation_ft)
         start_energy = 0.0 if tas_kt is None or not self.scenario.final_energy else \
             kinetic_height_ft(tas_kt) - kinetic_height_ft(airspeed)
-        if path_angle is not None and self.scenario.final_energy:  # bending the path to the glide's
-            start_energy += path_angle_energy_ft(path_angle, model.path_ratio(0.0), airspeed)
         options = dict(final_energy_ft=self._final_energy_ft, min_final_height_ft=self.scenario.min_final_agl_ft,
                        final_floor_ft=min(self._flare_ft, self.scenario.min_final_agl_ft),
-                       start_energy_ft=start_energy, **self._wind_for_planning(t_s, start.z_ft))
+                       start_energy_ft=start_energy, **self._wind_for_planning(t_s, start.z_ft, wind))
         plans = plan_from_pose(self.frame, start, self.targets, model, self.scenario.banks_deg, airspeed, **options)
         if self.scenario.rank_by == RANK_SUCCESS:  # expected utility, g0 as uncertain as the estimate says
             plans = rank_by_success(plans, model, self._g0_sd, airspeed, **options).plans
         return plans
 
-    def _wind_for_planning(self, t_s: float, alt_ft: float) -> dict:
+    def _wind_for_planning(self, t_s: float, alt_ft: float, wind: WindEstimator | None = None) -> dict:
         """The planner's wind arguments: the wind estimated from the sensors once its speed
         uncertainty is at most ``planning.wind_sd_kt`` (still air before, and with
         ``planning.wind_aware = false``; the last estimate so trusted while it is above),
@@ -314,7 +311,8 @@ class ClosedLoop:
         linearly in kinetic energy: the mean of the two), and the profile's tailwind and
         crosswind limits, and the wind's uncertainty (a final below the least final height
         must have it to spare, ``planner.trajectory``)."""
-        w = self.wind.last if self.wind.updates else None
+        wind = self.wind if wind is None else wind
+        w = wind.last if wind.updates else None
         if not self.scenario.wind_aware:
             return {}
         if w is None or w.speed_sd_kt > self.scenario.wind_sd_kt:
@@ -391,18 +389,23 @@ class ClosedLoop:
                                           g_hat=out.g_hat, g0_se=se,
                                           g0=out.estimate.g0 if out.estimate is not None else math.nan)
 
-    def _start_wind(self) -> None:
-        """The navigation system's wind at the start: its sample at t = 0 feeds the wind
-        estimator before the first plan. Planned in still air until the first cycle's
-        estimate, 1549 from t+40 in 8 kt was called reachable at t = 0 with its final 123 ft
-        above the threshold; every plan in the wind from t = 1 s missed by 11-53 ft."""
+    def _start_wind(self) -> WindEstimator | None:
+        """The navigation system's wind at the start, for the first plan: its reading at t = 0
+        fed to a copy of the wind estimator (None without one). Planned in still air until the
+        first cycle's estimate, 1549 from t+40 in 8 kt was called reachable at t = 0 with its
+        final 123 ft above the threshold; every plan in the wind from t = 1 s missed by 11-53
+        ft. Read on copies, the sensors' stream (schedule, noise draws) and the estimator's
+        samples are the flight's as before: the reading's noise is its first sample's."""
         tap = self.flight.tap
         if tap is None or not tap.due(self.flight.t_s):
-            return
-        s = tap.poll(self.flight.session)
-        if s is not None and s.valid:
-            self.wind.update(s.t_s, s.tas_kt, s.heading_true_deg, s.gnss_vn_fps, s.gnss_ve_fps, s.gnss_vd_fps,
-                             s.pitch_deg, s.bank_deg, s.sideslip_deg)
+            return None
+        s = copy.deepcopy(tap).poll(self.flight.session)
+        if s is None or not s.valid:
+            return None
+        wind = copy.deepcopy(self.wind)
+        wind.update(s.t_s, s.tas_kt, s.heading_true_deg, s.gnss_vn_fps, s.gnss_ve_fps, s.gnss_vd_fps,
+                    s.pitch_deg, s.bank_deg, s.sideslip_deg)
+        return wind
 
     def _estimate_wind(self, obs: Observation) -> dict[float, tuple[float, float]]:
         """Every sample of an airborne cycle feeds the wind estimator (a dropout predicts
@@ -520,13 +523,6 @@ class ClosedLoop:
             wind_aware=self.scenario.wind_aware,
             wind_planned=self.planning_wind,
         )
-
-
-def path_angle_deg(state) -> float:
-    """The flight-path angle through the air (deg, + up) of a ``sim.session.SimState``: its
-    vertical speed over its true airspeed (no vertical wind)."""
-    v_fps = max(state.ktas * FPS_PER_KT, 1.0)
-    return math.degrees(math.asin(max(-1.0, min(1.0, state.vs_fps / v_fps))))
 
 
 def run_scenario(scenario: Scenario, *, rrd_path: Path | None = None, overwrite: bool = False,

@@ -94,8 +94,8 @@ def test_damaged_aircraft_static_prior_misses_refined_knows_early():
     static = run_scenario(base.with_changes(refine=False, name="damaged_static"))
     refined = run_scenario(base.with_changes(refine=True, name="damaged_refined"))
     # the static prior starts on a plan it calls reachable ...
-    first = static.events[0]
-    assert first[1] == "replan" and "(reachable" in first[2]
+    first = next(e for e in static.events if e[1] == "replan")  # after the wind measured at t = 0
+    assert first[0] == 0.0 and "(reachable" in first[2]
     # ... and does not land on that runway
     assert not (static.outcome == "landed" and static.within_tolerance)
     # refinement learns a g0 near the truth, far below the prior ...

@@ -227,7 +227,7 @@ def test_sigkill_leaves_a_readable_partial_recording(tmp_path):
     assert is_partial(part) and rrd_status(part)["stores"] >= 1
     s = summarize_rrd(part)
     assert s["partial"] is True and s["recording_id"]
-    assert s["events"] and s["events"][0]["kind"] == "replan"
+    assert [e["kind"] for e in s["events"][:2]] == ["wind", "replan"]  # the first plan in the wind at t = 0
     t, alt = scalar_series(part, "plots/altitude_ft")
     assert len(t) >= seen_live and alt[0] == pytest.approx(9000, abs=60) and t[-1] < 600
     assert s["scalars"]["plots/altitude_ft"] == len(t) and s["replans"] > 0

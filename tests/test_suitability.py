@@ -172,6 +172,6 @@ def test_loop_says_what_it_excluded():
 
     loop = ClosedLoop(parse_scenario(_scenario(airports=["KCDW", "KTEB"])))
     assert {s.airport for s in loop.sites} == {"KTEB"}
-    first = loop.log.events[0]
-    assert first.kind == "sites_excluded" and first.t_s == 0.0
+    first = next(e for e in loop.log.events if e.kind == "sites_excluded")
+    assert first.t_s == 0.0
     assert "every runway end of KCDW" in first.text and "sites.include_short = true" in first.text

@@ -3,9 +3,7 @@
 1549 in the day's wind (290 deg at 8 kt), runways only: KTEB 24 was called reachable with
 its final 104-111 ft above the threshold (the floor: 100 ft) and missed 8-18 s later.
 Measured: the first plan was made in still air (the wind estimate came a cycle later),
-the recorder's level start bent to the glide's path by a push-over and a pull-out the
-energy height did not count, the wind estimate's 1.9 kt uncertainty (21 ft of final
-height) was not spared, and a straight-in final 93 ft above the threshold (below the
+the wind estimate's 1.9 kt uncertainty (21 ft of final height) was not spared, and a straight-in final 93 ft above the threshold (below the
 floor: the guidance flares there) was called reachable and floated 9,400 ft short.
 """
 import math
@@ -14,9 +12,9 @@ from dataclasses import replace
 import pytest
 
 from aircraft.model import GlideModel
-from core.units import FPS_PER_KT, G_FPS2
+from core.units import FPS_PER_KT
 from planner.path import Pose
-from planner.trajectory import FINAL_RATIO, STRAIGHT_IN, path_angle_energy_ft, plan_paths
+from planner.trajectory import FINAL_RATIO, STRAIGHT_IN, plan_paths
 
 MODEL = replace(GlideModel.with_dirty_ratio(17.25, 9.0, steep_g=7.68, shallow_g=11.21), held_cas_factor=1.0602424639726735)
 START = Pose(-1749.7475356241448, 1189.3274446237476, 2204.7854124233127, 295.32747692432486)
@@ -78,37 +76,6 @@ def test_a_straight_in_final_starts_at_least_at_the_floor():
     for z_ft, floor_ft, ok in ((93.0, 0.0, True), (93.0, 100.0, False), (150.0, 100.0, True)):
         p = plan_paths(Pose(0.0, -13857.0, z_ft, 0.0), (thr,), MODEL, 30.0, 221.9, final_floor_ft=floor_ft, **kw)[0]
         assert (p.reachable and p.family == STRAIGHT_IN) == ok, (z_ft, floor_ft)
-
-
-def test_path_angle_energy_is_the_pull_outs_induced_drag():
-    """A point-mass glider with a parabolic polar (best L/D 17.25 at 380 ft/s) pulled out of a
-    10 deg dive onto its glide path at 1.05 g loses, beyond the same flight at the lift of
-    a path not bending, what path_angle_energy_ft says (first order: within 10 %, whatever
-    the speed it gathers meanwhile); none on the glide path."""
-    g0, v_bg = 17.25, 380.0
-    glide_deg = -math.degrees(math.atan(1.0 / g0))
-    assert path_angle_energy_ft(glide_deg, g0, v_bg / FPS_PER_KT) == pytest.approx(0.0, abs=1e-9)
-    predicted = path_angle_energy_ft(-10.0, g0, v_bg / FPS_PER_KT)
-    assert predicted < 0.0  # a dive pays to pull out
-    assert path_angle_energy_ft(0.0, g0, v_bg / FPS_PER_KT) > 0.0  # a level start gains pushing over
-    # simulate: CL at 1 g and best glide w0; CD = CD0 + k CL^2 with CD0 = k w0^2, L/D max = 1 / (2 k w0)
-    w0 = 0.5
-    k = 1.0 / (2.0 * g0 * w0)
-    cd0 = k * w0 * w0
-
-    def drag_over_weight(v, n):
-        w = w0 * (v_bg / v) ** 2  # CL of 1 g at this speed
-        return (cd0 + k * (n * w) ** 2) / w
-
-    dt, v, gamma, e_lost, e_held = 0.01, v_bg, math.radians(-10.0), 0.0, 0.0
-    while gamma < math.radians(glide_deg):
-        n = 1.05
-        d = drag_over_weight(v, n)
-        e_lost += d * v * dt  # total-energy height lost: D / W per ft flown
-        e_held += drag_over_weight(v, math.cos(gamma)) * v * dt  # the same flight not bending its path
-        v += (-G_FPS2 * d - G_FPS2 * math.sin(gamma)) * dt
-        gamma += G_FPS2 * (n - math.cos(gamma)) / v * dt
-    assert e_lost - e_held == pytest.approx(-predicted, rel=0.10)
 
 
 def test_the_first_plan_is_made_in_the_wind_measured_at_the_start():
