@@ -182,16 +182,24 @@ def _cumulative(rate, dt) -> np.ndarray:
     return np.concatenate(([0.0], np.cumsum(0.5 * (rate[1:] + rate[:-1]) * dt)))
 
 
-def _cumulative_jacobian(rate_jac, dt) -> np.ndarray:
+def _trapezoid_weights(dt) -> np.ndarray:
+    """(n, n): the trapezoid's weight of sample k in the integral to sample i (:func:`_cumulative`),
+    each row the last one plus the new interval's two half-weights (summed down the rows)."""
+    n = len(dt) + 1
+    inc = np.zeros((n, n))
+    i = np.arange(1, n)
+    half = 0.5 * np.asarray(dt, dtype=float)
+    inc[i, i - 1] = half
+    inc[i, i] = half
+    return np.cumsum(inc, axis=0)
+
+
+def _cumulative_jacobian(rate_jac, dt, weights=None) -> np.ndarray:
     """``d / d x_k`` of :func:`_cumulative` of a rate whose sample ``k`` moves by
     ``rate_jac[k] . dx_k`` (``rate_jac`` (n, m)): (n, n m), sample-major like the wind's
-    covariance."""
+    covariance. ``weights``: :func:`_trapezoid_weights` of ``dt`` when already computed."""
     n, m = rate_jac.shape
-    w = np.zeros((n, n))  # the trapezoid's weight of sample k in the integral to sample i
-    for i in range(1, n):
-        w[i] = w[i - 1]
-        w[i, i - 1] += 0.5 * dt[i - 1]
-        w[i, i] += 0.5 * dt[i - 1]
+    w = _trapezoid_weights(dt) if weights is None else weights
     return (w[:, :, None] * rate_jac[None, :, :]).reshape(n, n * m)
 
 
@@ -383,6 +391,7 @@ class CompensatedEstimator:
         factor = pts[:, 3]
         v_fps, energy, sd_ft, wind = self._air_energy(pts)
         dt = np.diff(pts[:, 0])
+        weights = _trapezoid_weights(dt)  # the air distance's Jacobians share them
         # generalised least squares: each point's energy noise (1 ft where the model has none)
         # and, with a smoothed wind, its slowly drifting error shared between samples
         sd_ft = np.maximum(sd_ft, 1.0)
@@ -404,7 +413,7 @@ class CompensatedEstimator:
                 jac, wind_cov, along = wind
                 parts["wind, energy"] = jac @ wind_cov @ jac.T
                 if g_now is not None:
-                    jac_u = _cumulative_jacobian(along / (f * delta)[:, None], dt) / g_now
+                    jac_u = _cumulative_jacobian(along / (f * delta)[:, None], dt, weights) / g_now
                     parts["wind, air distance"] = jac_u @ wind_cov @ jac_u.T
                     cross = jac @ wind_cov @ jac_u.T
                     parts["wind, cross"] = cross + cross.T
@@ -412,7 +421,7 @@ class CompensatedEstimator:
                 # the airspeed's and the load factor's noise move each point's factor, and so
                 # the level-equivalent distance after it: du / g0 in the residual
                 r = 1.0 if g_ref is None else g_now / g_ref
-                jac_f = [_cumulative_jacobian((v_fps * d / (pts[:, 7] * delta))[:, None], dt) / g_now
+                jac_f = [_cumulative_jacobian((v_fps * d / (pts[:, 7] * delta))[:, None], dt, weights) / g_now
                          for d in (r * pts[:, 9] + (1.0 - r) * pts[:, 10], r * pts[:, 11])]
                 parts["factor readings"] = sum(j @ j.T for j in jac_f)
             if g_now is not None:
