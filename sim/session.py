@@ -302,6 +302,17 @@ def _put_in_wind(fdm, wind: Wind) -> None:
         fdm["ic/vw-dir-deg"] = math.degrees(math.atan2(wind.east_fps, wind.north_fps))
 
 
+#: What :meth:`EngineOutSession.state` reads (by cached node: the string lookup of ``fdm[name]``
+#: walked the property tree for each of them at every sample).
+_STATE_PROPERTIES = (
+    "velocities/v-north-fps", "velocities/v-east-fps", "attitude/psi-deg", "position/lat-geod-deg",
+    "position/long-gc-deg", "position/h-sl-ft", "position/h-agl-ft", "atmosphere/pressure-altitude",
+    "velocities/vc-kts", "velocities/vtrue-kts", "velocities/vg-fps", "flight-path/psi-gt-rad", "attitude/phi-deg",
+    "attitude/theta-deg", "aero/beta-deg", "gear/gear-pos-norm", "fcs/flap-pos-deg", "accelerations/Nz",
+    "velocities/v-down-fps", "atmosphere/total-wind-north-fps", "atmosphere/total-wind-east-fps",
+)
+
+
 class EngineOutSession:
     """A JSBSim executive started in an engine-out glide (see module docstring)."""
 
@@ -354,6 +365,7 @@ class EngineOutSession:
         self._wow_nodes = [self.node(self.contacts.wow_property(i)) for i in range(self._num_units())]
         self._time = self.node("simulation/sim-time-sec")
         self._run = fdm.run
+        self._state_getters = {name: self.node(name).get_double_value for name in _STATE_PROPERTIES}
 
     # -- edges -----------------------------------------------------------------
     def node(self, name: str):
@@ -429,32 +441,32 @@ class EngineOutSession:
         return tuple(node.get_double_value() > 0.5 for node in self._wow_nodes)
 
     def state(self) -> SimState:
-        f = self.fdm
-        v_north_fps, v_east_fps = f["velocities/v-north-fps"], f["velocities/v-east-fps"]
-        heading_true_deg = f["attitude/psi-deg"] % 360.0
+        g = self._state_getters
+        v_north_fps, v_east_fps = g["velocities/v-north-fps"](), g["velocities/v-east-fps"]()
+        heading_true_deg = g["attitude/psi-deg"]() % 360.0
         return SimState(
             t_s=self.t_s,
-            lat_deg=f["position/lat-geod-deg"],
-            lon_deg=f["position/long-gc-deg"],
-            h_msl_ft=f["position/h-sl-ft"],
-            h_agl_ft=f["position/h-agl-ft"],
-            pressure_alt_ft=f["atmosphere/pressure-altitude"],
-            kcas=f["velocities/vc-kts"],
-            ktas=f["velocities/vtrue-kts"],
-            gs_fps=f["velocities/vg-fps"],
+            lat_deg=g["position/lat-geod-deg"](),
+            lon_deg=g["position/long-gc-deg"](),
+            h_msl_ft=g["position/h-sl-ft"](),
+            h_agl_ft=g["position/h-agl-ft"](),
+            pressure_alt_ft=g["atmosphere/pressure-altitude"](),
+            kcas=g["velocities/vc-kts"](),
+            ktas=g["velocities/vtrue-kts"](),
+            gs_fps=g["velocities/vg-fps"](),
             heading_true_deg=heading_true_deg,
-            track_true_deg=math.degrees(f["flight-path/psi-gt-rad"]) % 360.0,
-            bank_deg=f["attitude/phi-deg"],
-            pitch_deg=f["attitude/theta-deg"],
-            sideslip_deg=f["aero/beta-deg"],
-            vs_fps=-f["velocities/v-down-fps"],
-            gear_pos=f["gear/gear-pos-norm"],
-            flap_pos_deg=f["fcs/flap-pos-deg"],
+            track_true_deg=math.degrees(g["flight-path/psi-gt-rad"]()) % 360.0,
+            bank_deg=g["attitude/phi-deg"](),
+            pitch_deg=g["attitude/theta-deg"](),
+            sideslip_deg=g["aero/beta-deg"](),
+            vs_fps=-g["velocities/v-down-fps"](),
+            gear_pos=g["gear/gear-pos-norm"](),
+            flap_pos_deg=g["fcs/flap-pos-deg"](),
             wow=self.wow(),
-            load_factor=f["accelerations/Nz"],
+            load_factor=g["accelerations/Nz"](),
             v_north_fps=v_north_fps,
             v_east_fps=v_east_fps,
-            v_down_fps=f["velocities/v-down-fps"],
-            air_track_true_deg=_air_track_true_deg(v_north_fps, v_east_fps, f["atmosphere/total-wind-north-fps"],
-                                                   f["atmosphere/total-wind-east-fps"], heading_true_deg),
+            v_down_fps=g["velocities/v-down-fps"](),
+            air_track_true_deg=_air_track_true_deg(v_north_fps, v_east_fps, g["atmosphere/total-wind-north-fps"](),
+                                                   g["atmosphere/total-wind-east-fps"](), heading_true_deg),
         )
