@@ -173,7 +173,9 @@ class LocalFrame:
         m_north = w**1.5 / (1.0 - _E2)  # d(phi)/d(north)
         f = _projection(self.lat0_deg, self.lon0_deg)[1].get_factors(lon_deg, lat_deg)
         j = (f.dx_dlam * n_east, f.dx_dphi * m_north, f.dy_dlam * n_east, f.dy_dphi * m_north)
-        if not all(np.all(np.isfinite(v)) for v in j):
+        # scalars by math (numpy's isfinite and all cost 25 us a float: a third of a heading's conversion)
+        finite = all(map(math.isfinite, j)) if _is_scalar(*j) else all(np.all(np.isfinite(v)) for v in j)
+        if not finite:
             raise ValueError("point is outside the frame's projection domain (near the origin's antipode)")
         return j
 
