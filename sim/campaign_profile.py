@@ -5,8 +5,9 @@
 
 Flies the campaign's first samples in this process as a worker does
 (:func:`sim.campaign_run.fly_sample`, no recording), after one flight that is
-not counted, twice: once plain (the wall time per flight) and once under
-cProfile (the split). It prints, per flight:
+not counted, twice: once plain (the wall time and the CPU time per flight:
+the CPU time, ``time.process_time``, is the figure to compare while other jobs
+share the cores) and once under cProfile (the split). It prints, per flight:
 
 * the split of a flight: set-up (``ClosedLoop`` up to the first plan, the JSBSim
   model load included), the flight loop and the JSBSim executive's steps (Cython:
@@ -110,9 +111,10 @@ def profile(campaign: Campaign, samples: int) -> dict:
     columns = draw_samples(campaign, samples + 1)
     flights = scenarios(campaign, columns)
     fly_sample(0, flights[0], sample_row(columns, 0))  # first-use costs (files, caches) out of the figures
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     rows = [fly_sample(i, flights[i], sample_row(columns, i)) for i in range(1, samples + 1)]
     wall_s = (time.perf_counter() - t0) / samples
+    cpu_s = (time.process_time() - c0) / samples
     prof = cProfile.Profile()
     t0 = time.perf_counter()
     prof.enable()
@@ -125,7 +127,7 @@ def profile(campaign: Campaign, samples: int) -> dict:
     parts["the rest (selection, observations, summary)"] = max(profiled_s - sum(parts.values()), 0.0)
     model = flights[0].aircraft
     steps = sum(r["sim_time_s"] or 0.0 for r in rows) / DEFAULT_DT_S / samples  # the session's physics step
-    return {"samples": samples, "model": model, "wall_s": wall_s, "profiled_s": profiled_s, "parts": parts,
+    return {"samples": samples, "model": model, "wall_s": wall_s, "cpu_s": cpu_s, "profiled_s": profiled_s, "parts": parts,
             "steps": steps, "step_s": step_cost_s(model), "model_load_s": model_load_s(model),
             "worker_start_s": worker_start_s(), "parquet_s": parquet_s_per_flight(campaign, rows),
             "errors": sum(r["outcome"] == "error" for r in rows)}
@@ -134,8 +136,11 @@ def profile(campaign: Campaign, samples: int) -> dict:
 def report(fig: dict) -> str:
     wall, prof = fig["wall_s"], fig["profiled_s"]
     floor = fig["steps"] * fig["step_s"]
+    cpu = fig["cpu_s"]
     lines = [f"{fig['samples']} flights of {fig['model']}: {wall:.3f} s per flight "
              f"({3600 / wall:,.0f} flights/hour on one core); under cProfile {prof:.3f} s",
+             f"CPU time per flight (this process, process_time): {cpu:.3f} s ({3600 / cpu:,.0f} flights/hour per "
+             f"core busy flying; the figure to compare on a loaded machine)",
              "split of a flight (profiled):"]
     for label, s in fig["parts"].items():
         lines.append(f"  {label:<55} {s:7.3f} s  {100 * s / prof:5.1f} %")

@@ -37,11 +37,12 @@ def test_stat_sums_own_and_cumulative_times_of_a_function_by_file():
 
 
 def test_the_report_states_the_jsbsim_floor_and_the_overheads_as_shares_of_a_flight():
-    fig = {"samples": 4, "model": "A320G", "wall_s": 1.0, "profiled_s": 2.0,
+    fig = {"samples": 4, "model": "A320G", "wall_s": 1.0, "cpu_s": 0.8, "profiled_s": 2.0,
            "parts": {"a": 1.5, "b": 0.5}, "steps": 20000, "step_s": 25e-6, "model_load_s": 0.01,
            "worker_start_s": 3.0, "parquet_s": 0.005, "errors": 0}
     text = cp.report(fig)
     assert "1.000 s per flight (3,600 flights/hour on one core)" in text
+    assert "CPU time per flight (this process, process_time): 0.800 s (4,500 flights/hour" in text
     assert "a " in text and " 75.0 %" in text and " 25.0 %" in text
     assert "20,000 steps per flight x 25.0 us = 0.500 s (50 % of the plain flight; at most 7,200" in text
     assert "1.00 % of a flight" in text and "0.50 % of a flight" in text
