@@ -337,11 +337,28 @@ def default_workers() -> int:
     return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
 
 
+#: Dask settings of the embedded cluster (its worker processes inherit them). Measured on
+#: 1549 flights, 2 workers on 2 cores: the CPU of all the cluster's processes per flight fell
+#: from 2.6-2.8 s to 1.9 s (in-process flight 2.0 s), and an idle cluster's from 13 % to 2 % of
+#: a core. The worker's statistical profiler walked the flying thread's stack every 10 ms (for
+#: a dashboard this cluster does not serve); the event-loop tick (20 ms), the memory monitor
+#: (100 ms) and the system monitor (500 ms) woke each process's event loop, which then took the
+#: GIL from the flight. A flight's process holds about 100 MB: a memory check a second is ample.
+CLUSTER_CONFIG = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "1s",
+    "distributed.worker.memory.monitor-interval": "1s",
+    "distributed.admin.system-monitor.interval": "5s",
+}
+
+
 def _client(stack: ExitStack, opts: RunOptions):
+    import dask
     from dask.distributed import Client, LocalCluster
 
     if opts.scheduler is not None:
         return stack.enter_context(Client(opts.scheduler, timeout="30s"))
+    stack.enter_context(dask.config.set(CLUSTER_CONFIG))  # for the cluster's lifetime (read as it starts)
     with _workers_ignore_sigint():
         cluster = stack.enter_context(LocalCluster(n_workers=opts.workers or default_workers(), threads_per_worker=1,
                                                    processes=True, dashboard_address=None,
