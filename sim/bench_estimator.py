@@ -12,8 +12,12 @@ a frozen plan), the last standard error, and the outcome. Then 1549 from t+4
 with refinement on and off, and the latest recorder start that still lands at
 LaGuardia with each; with ``--seeds N``, 1549 t+4, t+12 and t+40 with noise seeds 1..N
 (the tail one seed per case cannot show). Then the compensated estimator's standard error
-20 s into 1549 t+4 by source (``CompensatedEstimator.se_budget``: what keeps the first
-estimate waiting). Figures, not pass/fail: the targets are in issue 12.
+by source 20 and 25 s into 1549 t+4 and t+12, with the sensor noise and with perfect
+sensors (``CompensatedEstimator.se_budget``: what keeps the first estimate waiting; alone
+with ``--budget``). ``--replay N``: 1549 t+4 with N + 1 noise seeds, each flight's samples
+replayed through the wind filter with its allowances changed (what a wind model would buy,
+and whether its standard errors stay honest). Figures, not pass/fail: the targets are in
+issue 12.
 """
 from __future__ import annotations
 
@@ -22,7 +26,7 @@ import json
 import math
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -32,8 +36,10 @@ from threadpoolctl import threadpool_limits  # noqa: E402
 
 from core.units import FPS_PER_KT  # noqa: E402
 from scenarios.hudson_1549 import scenario_data  # noqa: E402
+from refinement.wind import WindEstimator  # noqa: E402
 from sim.loop import ClosedLoop, run_scenario  # noqa: E402
 from sim.scenario import Scenario, load_scenario, parse_scenario  # noqa: E402
+from sim.setup import make_estimator, wind_params  # noqa: E402
 from sim.truth import true_g0  # noqa: E402
 
 METHODS = ("compensated", "paper")
@@ -164,22 +170,134 @@ def seed_sweep(starts: tuple[float, ...], seeds: int) -> str:
     return "\n".join(lines)
 
 
-def se_budget_at(scenario: Scenario, t_s: float) -> tuple[float, dict[str, float]]:
-    """Fly ``scenario`` (compensated estimator, refinement on) closed loop to ``t_s`` and
-    return the time reached and the estimator's last fit's relative standard error by source."""
+def se_budgets_at(scenario: Scenario, times_s: tuple[float, ...]) -> list[tuple[float, dict[str, float]]]:
+    """Fly ``scenario`` (compensated estimator, refinement on) closed loop and return, at each of
+    ``times_s`` (increasing), the time reached and the estimator's last fit's relative standard
+    error by source (``CompensatedEstimator.se_budget``)."""
     loop = ClosedLoop(scenario.with_changes(estimator="compensated", refine=True))
+    out = []
     with threadpool_limits(limits=1, user_api="blas"):  # as ClosedLoop.run flies
-        while loop.t_s < t_s - 1e-9 and (loop.last is None or loop.last.outcome is None):
+        for t_s in times_s:
+            while loop.t_s < t_s - 1e-9 and (loop.last is None or loop.last.outcome is None):
+                loop.cycle()
+            out.append((loop.t_s, loop.estimator.se_budget))
+    return out
+
+
+#: Where the budget is read: the starts whose first estimate waits longest (issue 12), at the
+#: target's 25 s and 5 s before.
+BUDGET_STARTS_S = (4.0, 12.0)
+BUDGET_TIMES_S = (20.0, 25.0)
+
+
+def budget_table(starts_s: tuple[float, ...] = BUDGET_STARTS_S, times_s: tuple[float, ...] = BUDGET_TIMES_S) -> str:
+    """The standard error by source for 1549 from ``starts_s`` at ``times_s``, with the scenario's
+    sensor noise and with the sensors perfect (noise off: the wind filter keeps its default noise
+    figures and allowances, so what is left is what the model allows for, not what the noise did)."""
+    cols: list[tuple[str, float, dict[str, float]]] = []
+    for start in starts_s:
+        base = parse_scenario(scenario_data(start, None, True, 1549), source="bench")
+        for label, sc in (("noise", base), ("perfect sensors", base.with_changes(
+                sensors=replace(base.sensors, noise=False)))):
+            for t, budget in se_budgets_at(sc, times_s):
+                cols.append((f"t+{start:g} {label}", t, budget))
+    keys = list(dict.fromkeys(k for _, _, b in cols for k in b))
+
+    def total(b):
+        return math.sqrt(max(sum(math.copysign(v * v, v) for v in b.values()), 0.0)) if b else math.nan
+
+    lines = ["standard error of 1549 by source (% of g0, 1 sigma; squares add, a cross term signed); the gate "
+             "accepts at most 1.5",
+             "| source | " + " | ".join(f"{name} at {t:.0f} s" for name, t, _ in cols) + " |",
+             "|---|" + "---|" * len(cols)]
+    lines += [f"| {k} | " + " | ".join(f"{100 * b[k]:+.2f}" if k in b else "-" for _, _, b in cols) + " |" for k in keys]
+    lines.append("| total | " + " | ".join(f"{100 * total(b):.2f}" for _, _, b in cols) + " |")
+    return "\n".join(lines)
+
+
+def capture(scenario: Scenario, until_s: float) -> tuple[list[tuple[str, tuple, dict]], list]:
+    """Fly ``scenario`` (compensated, refinement on) closed loop to ``until_s``; the calls the
+    loop made to its wind filter and estimator, in order (("w" | "e" | "r", args, kwargs)), and
+    the estimator's answers (its ``Sample`` per "e" call)."""
+    loop = ClosedLoop(scenario.with_changes(estimator="compensated", refine=True))
+    calls: list[tuple[str, tuple, dict]] = []
+    answers: list = []
+
+    def tap(kind, fn):
+        def wrapped(*a, **k):
+            calls.append((kind, a, k))
+            out = fn(*a, **k)
+            if kind == "e":
+                answers.append(out)
+            return out
+        return wrapped
+
+    loop.wind.update = tap("w", loop.wind.update)
+    loop.estimator.update = tap("e", loop.estimator.update)
+    loop.estimator.reset = tap("r", loop.estimator.reset)
+    with threadpool_limits(limits=1, user_api="blas"):
+        while loop.t_s < until_s - 1e-9 and (loop.last is None or loop.last.outcome is None):
             loop.cycle()
-    return loop.t_s, loop.estimator.se_budget
+    return calls, answers
 
 
-def budget_table(start_s: float = 4.0, at_s: float = 20.0) -> str:
-    t, budget = se_budget_at(parse_scenario(scenario_data(start_s, None, True, 1549), source="bench"), at_s)
-    total = math.sqrt(max(sum(math.copysign(v * v, v) for v in budget.values()), 0.0)) if budget else math.nan
-    lines = [f"standard error of 1549 t+{start_s:g} at {t:.0f} s, by source (% of g0; squares add, a cross term "
-             f"signed): total {100 * total:.2f}", "| source | se (%) |", "|---|---|"]
-    lines += [f"| {k} | {100 * v:+.2f} |" for k, v in budget.items()]
+def replay(scenario: Scenario, calls, **wind_changes) -> list[tuple[float, object, float]]:
+    """The captured ``calls`` through a fresh wind filter (``wind_changes`` to its parameters)
+    and estimator: per estimator sample (time, ``Sample``, relative standard error or NaN)."""
+    wind = WindEstimator(replace(wind_params(scenario.sensors), **wind_changes))
+    est = make_estimator(scenario, scenario.profile.glide_model(scenario.g0_prior or scenario.profile.g0,
+                                                                scenario.dirty_g or scenario.profile.dirty_g))
+    est.attach_wind(wind)
+    out = []
+    for kind, a, k in calls:
+        if kind == "w":
+            wind.update(*a, **k)
+        elif kind == "r":
+            est.reset()
+        else:
+            sample = est.update(*a, **k)
+            b = est.se_budget if sample.g_hat is not None else {}
+            se = math.sqrt(max(sum(math.copysign(v * v, v) for v in b.values()), 0.0)) if b else math.nan
+            out.append((float(a[0]), sample, se))
+    return out
+
+
+#: Wind-model variants replayed by --replay: the wind filter's allowances, one at a time
+REPLAY_VARIANTS = (("as flown", {}), ("no heading-bias prior", {"heading_bias_sd_deg": 0.0}),
+                   ("near-constant wind (walk 0.03)", {"wind_walk_fps_per_sqrt_s": 0.03}),
+                   ("both", {"heading_bias_sd_deg": 0.0, "wind_walk_fps_per_sqrt_s": 0.03}))
+
+
+def replay_table(seeds: int, start_s: float = 4.0, until_s: float = 50.0, at_s=(20.0, 25.0, 30.0)) -> str:
+    """1549 from ``start_s`` with noise seeds 1..``seeds`` and 1549, flown to ``until_s``; the same
+    samples replayed with the wind filter's allowances changed: the first accepted estimate, the
+    worst accepted error, and the errors and standard errors ``at_s`` seconds after the start
+    (what a wind model would buy, and whether its standard errors stay honest)."""
+    flights = []
+    for seed in list(range(1, seeds + 1)) + [1549]:
+        sc = parse_scenario(scenario_data(start_s, None, True, seed), source="bench").with_changes(
+            estimator="compensated")
+        flights.append((sc, true_g0(sc), capture(sc, until_s)[0]))
+        print(f"replay: captured t+{start_s:g} seed {seed}", file=sys.stderr, flush=True)
+    lines = [f"1549 t+{start_s:g}, {len(flights)} noisy flights replayed (errors in % of the truth)",
+             "| wind model | first (s) | worst accepted | " + " | ".join(
+                 f"at {t:g} s: RMS error, largest, mean se" for t in at_s) + " |", "|---|---|---|" + "---|" * len(at_s)]
+    for name, changes in REPLAY_VARIANTS:
+        firsts, worst, errs, ses = [], 0.0, {t: [] for t in at_s}, {t: [] for t in at_s}
+        for sc, truth, calls in flights:
+            rows = replay(sc, calls, **changes)
+            acc = [(t, 100.0 * (smp.estimate.g0 - truth) / truth) for t, smp, _ in rows if smp.estimate is not None]
+            firsts += [acc[0][0]] if acc else []
+            worst = max([worst] + [abs(e) for _, e in acc])
+            for t in at_s:
+                near = [r for r in rows if r[1].g_hat is not None and abs(r[0] - t) <= 0.5]
+                if near:
+                    errs[t].append(100.0 * (near[0][1].g_hat - truth) / truth)
+                    ses[t].append(100.0 * near[0][2])
+        first = f"{min(firsts):.0f} .. {max(firsts):.0f}" if firsts else "-"
+        cells = [f"{math.sqrt(sum(e * e for e in errs[t]) / len(errs[t])):.1f}, {max(map(abs, errs[t])):.1f}, "
+                 f"{sum(ses[t]) / len(ses[t]):.1f}" if errs[t] else "-" for t in at_s]
+        lines.append(f"| {name} | {first} ({len(firsts)}/{len(flights)}) | {worst:.1f} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 
@@ -191,7 +309,19 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--seeds", type=int, default=0, metavar="N",
                    help="also fly 1549 t+4, t+12, t+40 with noise seeds 1..N (compensated) and count the flights "
                         "with an estimate outside 3 %%")
+    p.add_argument("--budget", action="store_true", help="only the standard-error budget table (four short flights)")
+    p.add_argument("--replay", type=int, default=0, metavar="N",
+                   help="only: 1549 t+4 with noise seeds 1..N and 1549, replayed with the wind filter's allowances "
+                        "changed (first estimate, errors and standard errors at 20, 25, 30 s)")
     args = p.parse_args(argv)
+    if args.replay < 0:
+        p.error(f"--replay must be >= 0, got {args.replay}")
+    if args.replay:
+        print(replay_table(args.replay))
+        return 0
+    if args.budget:
+        print(budget_table())
+        return 0
     if args.seeds < 0:
         p.error(f"--seeds must be >= 0, got {args.seeds}")
     rows = []

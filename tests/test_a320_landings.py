@@ -71,6 +71,9 @@ def test_hudson_1549_from_the_bird_strike_estimates_g0_within_3_percent():
     assert all(abs(g - truth) / truth < 0.03 for _, g in s.g0_estimates)
     assert len(s.g0_standard_errors) == len(s.g0_estimates)
     assert all(0.0 < se < 0.03 * truth for _, se in s.g0_standard_errors)
+    # the first estimate waits for the turn's wind to be known well enough (48 s; issue 12's
+    # 25 s is beyond what the air data give in a 45 deg turn: refinement.compensated's docstring)
+    assert s.g0_estimates[0][0] <= 55.0
 
 
 def test_hudson_1549_late_start_accepts_no_biased_estimate():
