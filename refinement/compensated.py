@@ -86,34 +86,36 @@ the shared covariance too.
 
 What the wind costs, measured (``CompensatedEstimator.se_budget``; ``python -m
 sim.bench_estimator --budget`` prints it). 1549 from t+0 to t+20 turns at 40-51 deg for its
-first 30 s, and the first estimate waits 47-59 s (t+0, t+4, t+12, t+20). 25 s after the
-start of t+4 (t+12) the standard error is 3.7 % (3.7 %) against the gate's 1.5 %: the wind
-through the energy 3.5 (3.4), the GNSS velocity's white noise 0.8 (0.9), the altitude's 0.6
-(0.6), the compensation 0.8 (1.0), the factor readings 0.2 (0.2), the wind through the air
-distance 0.2 and its cross term -0.4 (+0.3). A perfectly known wind would leave 1.3-1.5 %:
-at 25 s the gate has no room for the wind. With perfect sensors (the wind filter's noise
-figures and allowances kept) 3.1 %, the wind 2.9: the allowances, not the noise drawn. They
-are the wind filter's prior of a steady heading/sideslip bias
-(``WindParams.heading_bias_sd_deg`` 0.5 deg: a bias ``b`` turns the air velocity by ``b``,
-and in a turn the drag work ``v_a . dv_g`` picks up ``b V a_c``, a share ``b tan(phi) g0 f``
-of the drag, 4 % per 0.2 deg at 45 deg, constant in a steady turn and so collinear with the
-distance flown) and its random walk (0.3 ft/s per sqrt(s): 1.5 ft/s in 25 s). Replayed on
-ten noisy t+4 flights (seeds 1-9 and 1549), the errors 25 s after the start: RMS 2.3 %,
-largest 3.6 %, standard error about 3.2 % (first estimate 42-47 s, all accepted within 2.3
-%); without the bias prior the same RMS 2.3 % with a standard error of 1.8 %, the first
-estimate at 33-40 s and one accepted 3.5 % off; with a near-constant wind (walk 0.03) and no
-bias prior RMS 1.7 %, largest 3.2 %, standard error 1.7 %, first at 28-34 s and one accepted
-3.2 % off. So the air data's noise (1.5 kt, heading and sideslip 0.3 deg) leaves the wind of
-a 45 deg turn too uncertain for 3 % in 25 s under any of these wind models, and the
-allowance is what keeps the accepted estimates within 3 %. (A navigation system already
-converged at the failure, wind 1 kt and bias 0.1 deg: 2.4 % at 25 s, the random walk's
-share.) The remaining lever is the wind model: a shear is a smooth change, which an
-integrated random walk would let the smoother fit with a rate where the random walk lets the
-wind wander; its bound, a near-constant wind with the bias prior kept, brings the first
-estimate on those ten flights to 34-40 s (all accepted within 2.2 %), not 25. The
-simulator's sensors have no bias, so here the accepted estimates are closer to the truth
-than their standard errors say; an estimator that dropped the allowance for that reason
-would accept estimates 3.5 % off on the same flights.
+first 30 s, and the first estimate waits 47-59 s (t+0 48, t+4 47, t+8 49, t+12 52, t+16 53,
+t+20 59; then t+24 33, t+28 47, t+32 35, t+36 27, t+40 22). The speed band does not hold it
+back: t+16 to t+28 start at 185 KCAS and their windows 7 s later, but with the band widened
+to 35 kt their first estimates come within 1 s of the same times. 25 s after the start of
+t+4 (t+12) the standard error is 3.7 % (3.7 %) against the gate's 1.5 %: the wind through
+the energy 3.5 (3.4), the GNSS velocity's white noise 0.8 (0.9), the altitude's 0.6 (0.6),
+the compensation 0.8 (1.0), the factor readings 0.2 (0.2), the wind through the air distance
+0.2 and its cross term -0.4 (+0.3). A perfectly known wind would leave 1.3-1.5 %: at 25 s
+the gate has no room for the wind. With perfect sensors (the wind filter's noise figures and
+allowances kept) 3.1 %, the wind 2.9: the allowances, not the noise drawn. They are the wind
+filter's prior of a steady heading/sideslip bias (``WindParams.heading_bias_sd_deg`` 0.5
+deg: a bias ``b`` turns the air velocity by ``b``, and in a turn the drag work ``v_a .
+dv_g`` picks up ``b V a_c``, a share ``b tan(phi) g0 f`` of the drag, 4 % per 0.2 deg at 45
+deg, constant in a steady turn and so collinear with the distance flown) and its random walk
+(0.3 ft/s per sqrt(s): 1.5 ft/s in 25 s). Replayed on ten noisy t+4 flights (seeds 1-9 and
+1549), the errors 25 s after the start: RMS 2.3 %, largest 3.6 %, standard error about 3.2 %
+(first estimate 42-47 s, all accepted within 2.3 %); without the bias prior the same RMS 2.3
+% with a standard error of 1.8 %, the first estimate at 33-40 s and one accepted 3.5 % off;
+with a near-constant wind (walk 0.03) and no bias prior RMS 1.7 %, largest 3.2 %, standard
+error 1.7 %, first at 28-34 s and one accepted 3.2 % off. So the air data's noise (1.5 kt,
+heading and sideslip 0.3 deg) leaves the wind of a 45 deg turn too uncertain for 3 % in 25 s
+under any of these wind models, and the allowance is what keeps the accepted estimates
+within 3 %. (A navigation system already converged at the failure, wind 1 kt and bias 0.1
+deg: 2.4 % at 25 s, the random walk's share.) The remaining lever is the wind model: a shear
+is a smooth change, which an integrated random walk would let the smoother fit with a rate
+where the random walk lets the wind wander; its bound, a near-constant wind with the bias
+prior kept, brings the first estimate on those ten flights to 34-40 s (all accepted within
+2.2 %), not 25. The simulator's sensors have no bias, so here the accepted estimates are
+closer to the truth than their standard errors say; an estimator that dropped the allowance
+for that reason would accept estimates 3.5 % off on the same flights.
 
 The pitot energy ``h + V^2 / 2g`` as a second measurement does not help: it has no heading
 in it, but its noise is the air data's 1.5 kt per sample (29 ft; alone 3.1 % at t+4 and 4.0
