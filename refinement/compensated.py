@@ -115,7 +115,11 @@ where the random walk lets the wind wander; its bound, a near-constant wind with
 prior kept, brings the first estimate on those ten flights to 34-40 s (all accepted within
 2.2 %), not 25. The simulator's sensors have no bias, so here the accepted estimates are
 closer to the truth than their standard errors say; an estimator that dropped the allowance
-for that reason would accept estimates 3.5 % off on the same flights.
+for that reason would accept estimates 3.5 % off on the same flights, and with a heading
+reference biased by 0.5 deg (the same flights replayed, the wind filter's heading offset) 12
+% off (errors at 25 s RMS 13 % against a standard error of 2.0 %), where with the allowance
+the first estimate still comes at 42-47 s and all accepted are within 2.5 %. ``python -m
+sim.bench_estimator --replay 9`` prints these replays.
 
 The pitot energy ``h + V^2 / 2g`` as a second measurement does not help: it has no heading
 in it, but its noise is the air data's 1.5 kt per sample (29 ft; alone 3.1 % at t+4 and 4.0

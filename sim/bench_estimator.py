@@ -241,9 +241,11 @@ def capture(scenario: Scenario, until_s: float) -> tuple[list[tuple[str, tuple, 
     return calls, answers
 
 
-def replay(scenario: Scenario, calls, **wind_changes) -> list[tuple[float, object, float]]:
+def replay(scenario: Scenario, calls, heading_bias_deg: float = 0.0, **wind_changes) -> list[tuple[float, object, float]]:
     """The captured ``calls`` through a fresh wind filter (``wind_changes`` to its parameters)
-    and estimator: per estimator sample (time, ``Sample``, relative standard error or NaN)."""
+    and estimator: per estimator sample (time, ``Sample``, relative standard error or NaN).
+    ``heading_bias_deg``: added to every heading the wind filter reads (a biased heading
+    reference; the estimator's own inputs have no heading in them)."""
     wind = WindEstimator(replace(wind_params(scenario.sensors), **wind_changes))
     est = make_estimator(scenario, scenario.profile.glide_model(scenario.g0_prior or scenario.profile.g0,
                                                                 scenario.dirty_g or scenario.profile.dirty_g))
@@ -251,7 +253,7 @@ def replay(scenario: Scenario, calls, **wind_changes) -> list[tuple[float, objec
     out = []
     for kind, a, k in calls:
         if kind == "w":
-            wind.update(*a, **k)
+            wind.update(a[0], a[1], (a[2] + heading_bias_deg) % 360.0, *a[3:], **k)
         elif kind == "r":
             est.reset()
         else:
@@ -262,10 +264,13 @@ def replay(scenario: Scenario, calls, **wind_changes) -> list[tuple[float, objec
     return out
 
 
-#: Wind-model variants replayed by --replay: the wind filter's allowances, one at a time
+#: Variants replayed by --replay: the wind filter's allowances one at a time, and a heading
+#: reference biased by 0.5 deg (the bias prior's 1 sigma) read with and without the allowance
 REPLAY_VARIANTS = (("as flown", {}), ("no heading-bias prior", {"heading_bias_sd_deg": 0.0}),
                    ("near-constant wind (walk 0.03)", {"wind_walk_fps_per_sqrt_s": 0.03}),
-                   ("both", {"heading_bias_sd_deg": 0.0, "wind_walk_fps_per_sqrt_s": 0.03}))
+                   ("both", {"heading_bias_sd_deg": 0.0, "wind_walk_fps_per_sqrt_s": 0.03}),
+                   ("heading biased 0.5 deg", {"heading_bias_deg": 0.5}),
+                   ("heading biased 0.5 deg, no bias prior", {"heading_bias_deg": 0.5, "heading_bias_sd_deg": 0.0}))
 
 
 def replay_table(seeds: int, start_s: float = 4.0, until_s: float = 50.0, at_s=(20.0, 25.0, 30.0)) -> str:
