@@ -109,7 +109,9 @@ error 1.7 %, first at 28-34 s and one accepted 3.2 % off. So the air data's nois
 heading and sideslip 0.3 deg) leaves the wind of a 45 deg turn too uncertain for 3 % in 25 s
 under any of these wind models, and the allowance is what keeps the accepted estimates
 within 3 %. (A navigation system already converged at the failure, wind 1 kt and bias 0.1
-deg: 2.4 % at 25 s, the random walk's share.) The remaining lever is the wind model: a shear
+deg: 2.4 % at 25 s, the random walk's share.) The walk is what a shear needs: the layered
+wind (270/10 to 320/25 at the surface) replayed with it cut to 0.03 accepts an estimate 4.0
+% off (0.1: 2.7 %; as flown -0.5 to +1.3 %). The remaining lever is the wind model: a shear
 is a smooth change, which an integrated random walk would let the smoother fit with a rate
 where the random walk lets the wind wander; its bound, a near-constant wind with the bias
 prior kept, brings the first estimate on those ten flights to 34-40 s (all accepted within

@@ -16,7 +16,7 @@ by source 20 and 25 s into 1549 t+4 and t+12, with the sensor noise and with per
 sensors (``CompensatedEstimator.se_budget``: what keeps the first estimate waiting; alone
 with ``--budget``). ``--replay N``: 1549 t+4 with N + 1 noise seeds, each flight's samples
 replayed through the wind filter with its allowances changed (what a wind model would buy,
-and whether its standard errors stay honest). Figures, not pass/fail: the targets are in
+and whether its standard errors stay honest), and the layered wind's shear likewise. Figures, not pass/fail: the targets are in
 issue 12.
 """
 from __future__ import annotations
@@ -303,6 +303,24 @@ def replay_table(seeds: int, start_s: float = 4.0, until_s: float = 50.0, at_s=(
         cells = [f"{math.sqrt(sum(e * e for e in errs[t]) / len(errs[t])):.1f}, {max(map(abs, errs[t])):.1f}, "
                  f"{sum(ses[t]) / len(ses[t]):.1f}" if errs[t] else "-" for t in at_s]
         lines.append(f"| {name} | {first} ({len(firsts)}/{len(flights)}) | {worst:.1f} | " + " | ".join(cells) + " |")
+    lines += ["", shear_replay_table()]
+    return "\n".join(lines)
+
+
+def shear_replay_table(until_s: float = 150.0) -> str:
+    """The layered wind (a shear: 270/10 at the start to 320/25 at the surface) flown once and
+    replayed with the wind's random walk cut: what the walk's allowance is for."""
+    sc = load_scenario(ROOT / "scenarios" / "layered_wind.toml").with_changes(estimator="compensated", refine=True)
+    truth = true_g0(sc)
+    calls = capture(sc, until_s)[0]
+    lines = [f"layered wind, one flight replayed to {until_s:g} s (errors in % of the truth)",
+             "| wind model | first (s) | accepted | error range |", "|---|---|---|---|"]
+    for name, changes in (("as flown", {}), ("walk 0.1", {"wind_walk_fps_per_sqrt_s": 0.1}),
+                          ("near-constant wind (walk 0.03)", {"wind_walk_fps_per_sqrt_s": 0.03})):
+        acc = [(t, 100.0 * (smp.estimate.g0 - truth) / truth) for t, smp, _ in replay(sc, calls, **changes)
+               if smp.estimate is not None]
+        err = f"{min(e for _, e in acc):+.1f} .. {max(e for _, e in acc):+.1f}" if acc else "-"
+        lines.append(f"| {name} | {fmt(acc[0][0] if acc else None, '.0f')} | {len(acc)} | {err} |")
     return "\n".join(lines)
 
 
