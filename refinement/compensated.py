@@ -111,17 +111,17 @@ under any of these wind models, and the allowance is what keeps the accepted est
 within 3 %. (A navigation system already converged at the failure, wind 1 kt and bias 0.1
 deg: 2.4 % at 25 s, the random walk's share.) The walk is what a shear needs: the layered
 wind (270/10 to 320/25 at the surface) replayed with it cut to 0.03 accepts an estimate 4.0
-% off (0.1: 2.7 %; as flown -0.5 to +1.3 %). The remaining lever is the wind model: a shear
-is a smooth change, which an integrated random walk would let the smoother fit with a rate
-where the random walk lets the wind wander; its bound, a near-constant wind with the bias
-prior kept, brings the first estimate on those ten flights to 34-40 s (all accepted within
-2.2 %), not 25. The simulator's sensors have no bias, so here the accepted estimates are
-closer to the truth than their standard errors say; an estimator that dropped the allowance
-for that reason would accept estimates 3.5 % off on the same flights, and with a heading
-reference biased by 0.5 deg (the same flights replayed, the wind filter's heading offset) 12
-% off (errors at 25 s RMS 13 % against a standard error of 2.0 %), where with the allowance
-the first estimate still comes at 42-47 s and all accepted are within 2.5 %. ``python -m
-sim.bench_estimator --replay 9`` prints these replays.
+% off (0.1: 2.7 %; as flown -0.5 to +1.3 %). Nor is a smoother wind model the lever: with
+the wind's rate a state (an integrated random walk, which a shear would need instead;
+prototyped and replayed on the same ten flights, rate prior 0.05-0.1 ft/s^2 and its walk
+0.005-0.01 ft/s^2 per sqrt(s)) the first estimate comes at 41-48 s: the rate's uncertainty
+costs what the walk did. The simulator's sensors have no bias, so here the accepted
+estimates are closer to the truth than their standard errors say; an estimator that dropped
+the allowance for that reason would accept estimates 3.5 % off on the same flights, and with
+a heading reference biased by 0.5 deg (the same flights replayed, the wind filter's heading
+offset) 12 % off (errors at 25 s RMS 13 % against a standard error of 2.0 %), where with the
+allowance the first estimate still comes at 42-47 s and all accepted are within 2.5 %.
+``python -m sim.bench_estimator --replay 9`` prints these replays.
 
 The pitot energy ``h + V^2 / 2g`` as a second measurement does not help: it has no heading
 in it, but its noise is the air data's 1.5 kt per sample (29 ft; alone 3.1 % at t+4 and 4.0
