@@ -120,8 +120,11 @@ estimates are closer to the truth than their standard errors say; an estimator t
 the allowance for that reason would accept estimates 3.5 % off on the same flights, and with
 a heading reference biased by 0.5 deg (the same flights replayed, the wind filter's heading
 offset) 12 % off (errors at 25 s RMS 13 % against a standard error of 2.0 %), where with the
-allowance the first estimate still comes at 42-47 s and all accepted are within 2.5 %.
-``python -m sim.bench_estimator --replay 9`` prints these replays.
+allowance the first estimate still comes at 42-47 s and all accepted are within 2.5 %. The
+gate itself, replayed: at 2 % the first estimate comes at 38-43 s with one accepted 3.3 %
+off, at 3 % at 25-30 s with one 4.2 % off (and 5 of 13 flights, t+0, t+12 and t+20 with
+them, accepting one outside 3 %): the 25 s target and the 3 % one cannot both be met on
+these data. ``python -m sim.bench_estimator --replay 9`` prints these replays.
 
 The pitot energy ``h + V^2 / 2g`` as a second measurement does not help: it has no heading
 in it, but its noise is the air data's 1.5 kt per sample (29 ft; alone 3.1 % at t+4 and 4.0

@@ -241,14 +241,18 @@ def capture(scenario: Scenario, until_s: float) -> tuple[list[tuple[str, tuple, 
     return calls, answers
 
 
-def replay(scenario: Scenario, calls, heading_bias_deg: float = 0.0, **wind_changes) -> list[tuple[float, object, float]]:
+def replay(scenario: Scenario, calls, heading_bias_deg: float = 0.0, max_rel_se: float | None = None,
+           **wind_changes) -> list[tuple[float, object, float]]:
     """The captured ``calls`` through a fresh wind filter (``wind_changes`` to its parameters)
     and estimator: per estimator sample (time, ``Sample``, relative standard error or NaN).
     ``heading_bias_deg``: added to every heading the wind filter reads (a biased heading
-    reference; the estimator's own inputs have no heading in them)."""
+    reference; the estimator's own inputs have no heading in them); ``max_rel_se``: the
+    estimator's acceptance gate, if not its own."""
     wind = WindEstimator(replace(wind_params(scenario.sensors), **wind_changes))
     est = make_estimator(scenario, scenario.profile.glide_model(scenario.g0_prior or scenario.profile.g0,
                                                                 scenario.dirty_g or scenario.profile.dirty_g))
+    if max_rel_se is not None:
+        est.params = replace(est.params, max_rel_se=max_rel_se)
     est.attach_wind(wind)
     out = []
     for kind, a, k in calls:
@@ -264,13 +268,15 @@ def replay(scenario: Scenario, calls, heading_bias_deg: float = 0.0, **wind_chan
     return out
 
 
-#: Variants replayed by --replay: the wind filter's allowances one at a time, and a heading
-#: reference biased by 0.5 deg (the bias prior's 1 sigma) read with and without the allowance
+#: Variants replayed by --replay: the wind filter's allowances one at a time, a heading
+#: reference biased by 0.5 deg (the bias prior's 1 sigma) read with and without the allowance,
+#: and the acceptance gate looser than the estimator's 1.5 %
 REPLAY_VARIANTS = (("as flown", {}), ("no heading-bias prior", {"heading_bias_sd_deg": 0.0}),
                    ("near-constant wind (walk 0.03)", {"wind_walk_fps_per_sqrt_s": 0.03}),
                    ("both", {"heading_bias_sd_deg": 0.0, "wind_walk_fps_per_sqrt_s": 0.03}),
                    ("heading biased 0.5 deg", {"heading_bias_deg": 0.5}),
-                   ("heading biased 0.5 deg, no bias prior", {"heading_bias_deg": 0.5, "heading_bias_sd_deg": 0.0}))
+                   ("heading biased 0.5 deg, no bias prior", {"heading_bias_deg": 0.5, "heading_bias_sd_deg": 0.0}),
+                   ("gate 2 % (not 1.5)", {"max_rel_se": 0.02}), ("gate 3 %", {"max_rel_se": 0.03}))
 
 
 def replay_table(seeds: int, start_s: float = 4.0, until_s: float = 50.0, at_s=(20.0, 25.0, 30.0)) -> str:
@@ -285,7 +291,7 @@ def replay_table(seeds: int, start_s: float = 4.0, until_s: float = 50.0, at_s=(
         flights.append((sc, true_g0(sc), capture(sc, until_s)[0]))
         print(f"replay: captured t+{start_s:g} seed {seed}", file=sys.stderr, flush=True)
     lines = [f"1549 t+{start_s:g}, {len(flights)} noisy flights replayed (errors in % of the truth)",
-             "| wind model | first (s) | worst accepted | " + " | ".join(
+             "| variant | first (s) | worst accepted | " + " | ".join(
                  f"at {t:g} s: RMS error, largest, mean se" for t in at_s) + " |", "|---|---|---|" + "---|" * len(at_s)]
     for name, changes in REPLAY_VARIANTS:
         firsts, worst, errs, ses = [], 0.0, {t: [] for t in at_s}, {t: [] for t in at_s}
