@@ -112,19 +112,20 @@ within 3 %. (A navigation system already converged at the failure, wind 1 kt and
 deg: 2.4 % at 25 s, the random walk's share.) The walk is what a shear needs: the layered
 wind (270/10 to 320/25 at the surface) replayed with it cut to 0.03 accepts an estimate 4.0
 % off (0.1: 2.7 %; as flown -0.5 to +1.3 %). Nor is a smoother wind model the lever: with
-the wind's rate a state (an integrated random walk, which a shear would need instead;
-prototyped and replayed on the same ten flights, rate prior 0.05-0.1 ft/s^2 and its walk
-0.005-0.01 ft/s^2 per sqrt(s)) the first estimate comes at 41-48 s: the rate's uncertainty
-costs what the walk did. The simulator's sensors have no bias, so here the accepted
-estimates are closer to the truth than their standard errors say; an estimator that dropped
-the allowance for that reason would accept estimates 3.5 % off on the same flights, and with
-a heading reference biased by 0.5 deg (the same flights replayed, the wind filter's heading
-offset) 12 % off (errors at 25 s RMS 13 % against a standard error of 2.0 %), where with the
-allowance the first estimate still comes at 42-47 s and all accepted are within 2.5 %. The
-gate itself, replayed: at 2 % the first estimate comes at 38-43 s with one accepted 3.3 %
-off, at 3 % at 25-30 s with one 4.2 % off (and 5 of 13 flights, t+0, t+12 and t+20 with
-them, accepting one outside 3 %): the 25 s target and the 3 % one cannot both be met on
-these data. ``python -m sim.bench_estimator --replay 9`` prints these replays.
+the wind's rate a state (an integrated random walk, which follows a shear with a rate
+instead of a wandering wind; a prototype, not kept, replayed on the same ten flights, rate
+prior 0.05-0.1 ft/s^2 and its walk 0.005-0.01 ft/s^2 per sqrt(s)) the first estimate comes
+at 41-48 s: the rate's uncertainty costs what the walk did. The simulator's sensors have no
+bias, so here the accepted estimates are closer to the truth than their standard errors say;
+an estimator that dropped the allowance for that reason would accept estimates 3.5 % off on
+the same flights, and with a heading reference biased by 0.5 deg (the same flights replayed,
+the wind filter's heading offset) 12 % off (errors at 25 s RMS 13 % against a standard error
+of 2.0 %), where with the allowance the first estimate still comes at 42-47 s and all
+accepted are within 2.5 %. The gate itself, replayed: at 2 % the first estimate comes at
+38-43 s with one accepted 3.3 % off, at 3 % at 25-30 s with one 4.2 % off (and 5 of 13
+flights, t+0, t+12 and t+20 with them, accepting one outside 3 %): the 25 s target and the 3
+% one cannot both be met on these data. ``python -m sim.bench_estimator --replay 9`` prints
+these replays.
 
 The pitot energy ``h + V^2 / 2g`` as a second measurement does not help: it has no heading
 in it, but its noise is the air data's 1.5 kt per sample (29 ft; alone 3.1 % at t+4 and 4.0
