@@ -85,18 +85,56 @@ and so the air distance: in a straight glide at constant speed it cancels in the
 the shared covariance too.
 
 What the wind costs, measured (``CompensatedEstimator.se_budget``; ``python -m
-sim.bench_estimator`` prints it): 20 s into 1549 t+4's 45-50 deg turn the wind's share
-through the energy is 4.5 % of a 4.7 % standard error. Most of it is the wind filter's
-allowance for a steady heading/sideslip bias (``WindParams.heading_bias_sd_deg`` 0.5 deg,
-0.2 deg left after 20 s of turning): a bias ``b`` turns the air velocity by ``b``, and in
-a turn the drag work ``v_a . dv_g`` picks up ``b V a_c``, a share ``b tan(phi) g0 f`` of
-the drag (4 % per 0.2 deg at 45 deg), constant in a steady turn and so collinear with the
-distance flown. The same samples replayed at 20.1 s: the wind's share 4.3 of a 4.5 %
-total with the allowance, 2.0 of 2.4 % without it (the simulator's sensors have no bias),
-2.3 % total without the wind's random walk as well.
-The pitot energy ``h + V^2 / 2g`` has no heading in it (3.2 % alone at 20 s, its noise
-white); combining it with this one needs the covariance between the pitot noise and the
-smoothed wind, which uses the same pitot (not done).
+sim.bench_estimator --budget`` prints it). 1549 from t+0 to t+20 turns at 40-51 deg for its
+first 30 s, and the first estimate waits 47-59 s (t+0 48, t+4 47, t+8 49, t+12 52, t+16 53,
+t+20 59; then t+24 33, t+28 47, t+32 35, t+36 27, t+40 22). The speed band does not hold it
+back: t+16 to t+28 start at 185 KCAS and their windows 7 s later, but with the band widened
+to 35 kt their first estimates come within 1 s of the same times. 25 s after the start of
+t+4 (t+12) the standard error is 3.7 % (3.7 %) against the gate's 1.5 %: the wind through
+the energy 3.5 (3.4), the GNSS velocity's white noise 0.8 (0.9), the altitude's 0.6 (0.6),
+the compensation 0.8 (1.0), the factor readings 0.2 (0.2), the wind through the air distance
+0.2 and its cross term -0.4 (+0.3). A perfectly known wind would leave 1.3-1.5 %: at 25 s
+the gate has no room for the wind. With perfect sensors (the wind filter's noise figures and
+allowances kept) 3.1 %, the wind 2.9: the allowances, not the noise drawn. They are the wind
+filter's prior of a steady heading/sideslip bias (``WindParams.heading_bias_sd_deg`` 0.5
+deg: a bias ``b`` turns the air velocity by ``b``, and in a turn the drag work ``v_a .
+dv_g`` picks up ``b V a_c``, a share ``b tan(phi) g0 f`` of the drag, 4 % per 0.2 deg at 45
+deg, constant in a steady turn and so collinear with the distance flown) and its random walk
+(0.3 ft/s per sqrt(s): 1.5 ft/s in 25 s). Replayed on ten noisy t+4 flights (seeds 1-9 and
+1549), the errors 25 s after the start: RMS 2.3 %, largest 3.6 %, standard error about 3.2 %
+(first estimate 42-47 s, all accepted within 2.3 %); without the bias prior the same RMS 2.3
+% with a standard error of 1.8 %, the first estimate at 33-40 s and one accepted 3.5 % off;
+with a near-constant wind (walk 0.03) and no bias prior RMS 1.7 %, largest 3.2 %, standard
+error 1.7 %, first at 28-34 s and one accepted 3.2 % off. So the air data's noise (1.5 kt,
+heading and sideslip 0.3 deg) leaves the wind of a 45 deg turn too uncertain for 3 % in 25 s
+under any of these wind models, and the allowance is what keeps the accepted estimates
+within 3 %. (A navigation system already converged at the failure, wind 1 kt and bias 0.1
+deg: 2.4 % at 25 s, the random walk's share.) The walk is what a shear needs: the layered
+wind (270/10 to 320/25 at the surface) replayed with it cut to 0.03 accepts an estimate 4.0
+% off (0.1: 2.7 %; as flown -0.5 to +1.3 %). Nor is a smoother wind model the lever: with
+the wind's rate a state (an integrated random walk, which follows a shear with a rate
+instead of a wandering wind; a prototype, not kept, replayed on the same ten flights, rate
+prior 0.05-0.1 ft/s^2 and its walk 0.005-0.01 ft/s^2 per sqrt(s)) the first estimate comes
+at 41-48 s: the rate's uncertainty costs what the walk did. The simulator's sensors have no
+bias, so here the accepted estimates are closer to the truth than their standard errors say;
+an estimator that dropped the allowance for that reason would accept estimates 3.5 % off on
+the same flights, and with a heading reference biased by 0.5 deg (the same flights replayed,
+the wind filter's heading offset) 12 % off (errors at 25 s RMS 13 % against a standard error
+of 2.0 %), where with the allowance the first estimate still comes at 42-47 s and all
+accepted are within 2.5 %. The gate itself, replayed: at 2 % the first estimate comes at
+38-43 s with one accepted 3.3 % off, at 3 % at 25-30 s with one 4.2 % off (and 5 of 13
+flights, t+0, t+12 and t+20 with them, accepting one outside 3 %): the 25 s target and the 3
+% one cannot both be met on these data. ``python -m sim.bench_estimator --replay 9`` prints
+these replays.
+
+The pitot energy ``h + V^2 / 2g`` as a second measurement does not help: it has no heading
+in it, but its noise is the air data's 1.5 kt per sample (29 ft; alone 3.1 % at t+4 and 4.0
+% at t+12 25 s after the start, the same airspeed noise driving both fits' errors: -3.6 and
+-3.3 % at t+4), and with its true covariance it adds nothing: given the GNSS velocity the
+pitot airspeed is a measurement of the wind only, which the smoothed wind's posterior (the
+filter takes the same airspeed) already holds, so this fit with the smoothed wind's full
+covariance is the joint fit with the wind marginalised. Taken as independent (which
+overstates the gain) the two would give 2.3 % at t+4 25 s, still above the gate.
 
 Its standard error comes from the fit's residuals, never below what the noise model
 gives. An estimate is offered once the window is ``eta + omega`` seconds long (the
