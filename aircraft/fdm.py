@@ -1,8 +1,9 @@
 """Create JSBSim executives for the aircraft the project flies.
 
-The project's own aircraft definitions live in ``aircraft/jsbsim/aircraft``;
-engines and systems come from the jsbsim package's own folders. Models that ship
-with the jsbsim package (``c172p``) are found there.
+The project's own aircraft definitions live in ``aircraft/jsbsim/aircraft`` (the
+A320G, and ``c172p``: the jsbsim package's Cessna with its alpha-rate terms faded at
+rest, see its README); engines and systems come from the jsbsim package's own folders.
+Other models that ship with the jsbsim package are found there.
 """
 from __future__ import annotations
 
@@ -40,7 +41,7 @@ def new_fdm(model: str, dt_s: float = DEFAULT_DT_S) -> jsbsim.FGFDMExec:
     else:
         raise ValueError(
             f"unknown JSBSim model {model!r}; project models: {project_models()}, "
-            f"jsbsim package models include c172p"
+            f"or one of the jsbsim package's models"
         )
     fdm.set_debug_level(0)
     fdm.disable_output()
