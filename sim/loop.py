@@ -134,17 +134,20 @@ class ClosedLoop:
         self._energy_ft: dict[float, float] = {}  # this cycle's samples: t_s -> air energy height
         self.planning_wind: WindEstimate | None = None  # the wind estimate the planner last used
         start_tas = planning_tas_kt(scenario.kcas, min(max(scenario.alt_ft, 0.0), 40000.0))
-        # the session exists once a flight does: built on a provisional still-air plan (it picks
-        # the terrain elevation), then the first plan is made in the wind the navigation system
-        # measures at the start (below) and flown in its place
-        plans = self._plan(start, 0.0, start_tas, count=False)
+        # the session exists once a flight does: built on a still-air plan (it picks the terrain
+        # elevation); when the navigation system's reading at the start gives a wind to plan in,
+        # the first plan is made again in it and flown in the still-air one's place
+        plans = self._plan(start, 0.0, start_tas)
         first = plans.best or plans.closest_miss
         self._gnss_sd_fps = scenario.sensors.gnss_velocity_sd_fps if scenario.sensors.noise else 0.0
         self.flight = Flight(session_config(scenario, first.site.elevation_ft), first.path.trajectory,
                              self.frame, runway_of(first.site), self.profile, sensor_tap=sensor_tap(scenario),
                              timeout_s=self._time_limit_s(scenario))
         provisional = first
-        plans = self._review_off_airport(0.0, self._plan(start, 0.0, start_tas, wind=self._start_wind()))
+        start_wind = self._start_wind()
+        if self._wind_for_planning(0.0, start.z_ft, start_wind):  # else the same still-air plan again
+            plans = self._plan(start, 0.0, start_tas, count=False, wind=start_wind)
+        plans = self._review_off_airport(0.0, plans)
         first = plans.best or plans.closest_miss
         if first.path is not provisional.path:
             self.flight.retarget(first.path.trajectory, first.site if first.site != provisional.site else None)
@@ -287,7 +290,7 @@ class ClosedLoop:
     def _plan(self, start: Pose, t_s: float, tas_kt: float | None = None, count: bool = True,
               wind: WindEstimator | None = None) -> PlanSet:
         """Plan from ``start`` flown at true airspeed ``tas_kt`` (default best glide's);
-        ``count``: a replan of the log (not the provisional plan the flight is built on);
+        ``count``: a replan of the log (False: the first plan made again in the start's wind);
         ``wind``: the wind estimator to plan with (default the loop's)."""
         airspeed = planning_tas_kt(self.profile.best_glide_kt, max(start.z_ft, 0.0))
         self.log.replans += 1 if count else 0
