@@ -444,6 +444,7 @@ class EngineOutSession:
         g = self._state_getters
         v_north_fps, v_east_fps = g["velocities/v-north-fps"](), g["velocities/v-east-fps"]()
         heading_true_deg = g["attitude/psi-deg"]() % 360.0
+        v_down_fps = g["velocities/v-down-fps"]()
         return SimState(
             t_s=self.t_s,
             lat_deg=g["position/lat-geod-deg"](),
@@ -459,14 +460,14 @@ class EngineOutSession:
             bank_deg=g["attitude/phi-deg"](),
             pitch_deg=g["attitude/theta-deg"](),
             sideslip_deg=g["aero/beta-deg"](),
-            vs_fps=-g["velocities/v-down-fps"](),
+            vs_fps=-v_down_fps,
             gear_pos=g["gear/gear-pos-norm"](),
             flap_pos_deg=g["fcs/flap-pos-deg"](),
             wow=self.wow(),
             load_factor=g["accelerations/Nz"](),
             v_north_fps=v_north_fps,
             v_east_fps=v_east_fps,
-            v_down_fps=g["velocities/v-down-fps"](),
+            v_down_fps=v_down_fps,
             air_track_true_deg=_air_track_true_deg(v_north_fps, v_east_fps, g["atmosphere/total-wind-north-fps"](),
                                                    g["atmosphere/total-wind-east-fps"](), heading_true_deg),
         )
