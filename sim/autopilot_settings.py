@@ -42,6 +42,9 @@ class Gains:
     speed_ki_deg_per_kt_s: float = 0.2
     speed_kd_deg_per_kt_s: float = 1.2
     speed_rate_tau_s: float = 0.5
+    #: the speed command's acceleration changes at most at the jerk that asks this much normal
+    #: load factor (g) of the path-angle change buying it (sim.control_law._speed_reference)
+    speed_dn_g: float = 0.1
     # flare: theta_cmd = theta_flare + kp * (vs_cmd - vs) + ki * integral (deg, fps)
     flare_kp_deg_per_fps: float = 1.5
     flare_ki_deg_per_fps_s: float = 1.5
@@ -60,8 +63,9 @@ class Gains:
         for name, value in self.__dict__.items():
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0.0):
                 raise ValueError(f"gains.{name} must be a finite number >= 0, got {value!r}")
-        if self.l1_period_s <= 0 or self.l1_damping <= 0 or self.ground_l_ft <= 0 or self.speed_rate_tau_s <= 0:
-            raise ValueError("gains.l1_period_s, l1_damping, ground_l_ft and speed_rate_tau_s must be > 0")
+        if (self.l1_period_s <= 0 or self.l1_damping <= 0 or self.ground_l_ft <= 0 or self.speed_rate_tau_s <= 0
+                or self.speed_dn_g <= 0):
+            raise ValueError("gains.l1_period_s, l1_damping, ground_l_ft, speed_rate_tau_s and speed_dn_g must be > 0")
 
 
 @dataclass(frozen=True)
@@ -84,7 +88,7 @@ class AircraftSettings:
     #: low on energy with the flaps coming up: speed back toward best glide (True), or hold
     #: the plan's speed (False: where that speed gap is worth a lot of height, an airliner's)
     stretch_to_best_glide: bool = True
-    speed_ramp_kt_s: float = 1.0  # speed command slew when configuring
+    speed_ramp_kt_s: float = 1.0  # the speed command's acceleration limit (kt/s), in the glide and the final
     config_freeze_agl_ft: float = 150.0
     slip_off_agl_ft: float = 40.0
     gear_commit_agl_ft: float = 500.0  # retractable gear always down below this
@@ -155,6 +159,8 @@ class AircraftSettings:
                 continue
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0.0):
                 raise ValueError(f"settings.{name} must be a finite number >= 0, got {value!r}")
+        if self.speed_ramp_kt_s <= 0.0:
+            raise ValueError(f"speed_ramp_kt_s must be > 0 (the speed command's acceleration), got {self.speed_ramp_kt_s!r}")
         if not 0.0 < self.full_flap_cmd_norm <= 1.0:
             raise ValueError(f"full_flap_cmd_norm must be in (0, 1], got {self.full_flap_cmd_norm!r}")
         if not self.pitch_min_deg < self.ground_pitch_deg < self.pitch_max_deg:

@@ -20,8 +20,15 @@ Lateral
     sideslip is the forward slip.
 Longitudinal
     Pitch attitude inner loop (elevator PID with pitch-rate damping about the
-    turn's pitch rate) under a speed-on-pitch outer loop (PID on KCAS):
-    best-glide KCAS clean, approach KCAS dirty. Stall protection (``max_alpha_deg``):
+    turn's pitch rate) under a speed-on-pitch outer loop (PID on KCAS about a
+    speed reference, the derivative on the acceleration error): best-glide KCAS
+    clean, approach KCAS dirty. The reference starts at the speed flown and moves
+    toward the mode's speed with its acceleration bounded (``speed_ramp_kt_s``) and
+    slewed (:meth:`ControlLaw._speed_reference`): with no thrust an acceleration is
+    bought with path angle, and a path angle changing asks load factor, so the wing
+    keeps the load factor a turn needs (measured, 1549 from t+28 at 187 KCAS: the
+    speed error alone asked -10 deg of pitch at once, 0.27-0.45 g for 4 s, the turn
+    flown 94-149 ft wide, then a 1.7 g pull). Stall protection (``max_alpha_deg``):
     the pitch command is at most the attitude that puts the wing at that AOA, the
     speed integral held meanwhile (not in the flare).
 Final (kind FINAL)
@@ -159,9 +166,13 @@ class ControlLaw:
         self._theta_int_deg = theta0_rad * _R2D
         self._v_prev = kcas0
         self._vdot = 0.0
-        self.speed_cmd_kt = float(profile.best_glide_kt)
-        self._vcmd_prev = self.speed_cmd_kt
-        self._vcmd_rate = 0.0
+        #: the speed command: a reference that starts at the speed flown and is slewed toward
+        #: the mode's target speed (:meth:`_speed_reference`); its rate is the acceleration asked
+        self.speed_cmd_kt = float(kcas0)
+        self._speed_target_kt = float(profile.best_glide_kt)
+        self._accel_cmd_kt_s = 0.0
+        self._target_prev_kt = self._speed_target_kt
+        self._target_rate_kt_s = 0.0
         self._vs_prev = vs0_fps
         self._vs_dot = 0.0
         self.drag = 0.0
@@ -201,8 +212,7 @@ class ControlLaw:
         of it takes the aircraft back to the glide."""
         self._rolled_turn = -1
         if self.mode == FINAL_APPROACH and path.final_start is not None and k < path.final_start:
-            self.mode = GLIDE  # new plan has its final leg still ahead
-            self.speed_cmd_kt = max(self.speed_cmd_kt, float(self.profile.best_glide_kt))
+            self.mode = GLIDE  # new plan has its final leg still ahead (the glide's target is best glide)
 
     def update(self, st: AircraftState, trk: Track, path: GuidedPath) -> Commands:
         s = self.settings
@@ -251,7 +261,7 @@ class ControlLaw:
             e_err = h_err + (vt * vt - v_cmd_tas * v_cmd_tas) / (2.0 * G_FPS2)
             beta_cmd = self._energy(e_err, h_agl_rw, dt, self._approach_kcas(path, s_along, vc, vt), st, cmd)
         elif mode == GLIDE:
-            self.speed_cmd_kt = float(self.profile.best_glide_kt)
+            self._speed_target_kt = float(self.profile.best_glide_kt)
             if s.flap_lead_s > 0.0:
                 to_final = (path.s_final_start - s_along) if path.final_start is not None else math.inf
                 # not when low, or on a plan that arrives short: the lead's drag costs height
@@ -306,20 +316,21 @@ class ControlLaw:
             alpha_f = dt / (gn.speed_rate_tau_s + dt)
             self._vdot += (((vc - self._v_prev) / dt) - self._vdot) * alpha_f
             self._v_prev = vc
-            # rate of the speed command (a ramp is followed, not damped against)
-            self._vcmd_rate += (((self.speed_cmd_kt - self._vcmd_prev) / dt) - self._vcmd_rate) * alpha_f
-            self._vcmd_prev = self.speed_cmd_kt
             self._vs_dot += (((vs - self._vs_prev) / dt) - self._vs_dot) * alpha_f
             self._vs_prev = vs
             if mode == FLARE:
                 theta_cmd_deg = self._flare_pitch_deg(theta, vs, gs, h_wheel, dt)
             else:
+                a_cmd = self._speed_reference(vt, dt, mode == GLIDE,
+                                              0.0 if mode == GLIDE else float(self.profile.approach_kt))
                 ev = vc - self.speed_cmd_kt
                 lo, hi = s.pitch_min_deg, s.pitch_max_deg
                 theta_int = self._theta_int_deg
                 self._theta_int_deg = clamp(theta_int + gn.speed_ki_deg_per_kt_s * ev * dt, lo, hi)
+                # the speed command is a reference whose acceleration is bounded and slewed
+                # (_speed_reference): the pitch follows it, error and acceleration error
                 theta_cmd_deg = clamp(self._theta_int_deg + gn.speed_kp_deg_per_kt * ev
-                                      + gn.speed_kd_deg_per_kt_s * (self._vdot - self._vcmd_rate), lo, hi)
+                                      + gn.speed_kd_deg_per_kt_s * (self._vdot - a_cmd), lo, hi)
                 if s.max_alpha_deg > 0.0:
                     # stall protection: the attitude asked for is at most the one that puts the
                     # wing at max_alpha_deg (the attitude loop then holds the AOA); the speed
@@ -343,6 +354,42 @@ class ControlLaw:
         return cmd
 
     # -- pieces -----------------------------------------------------------------------
+    def _speed_reference(self, vt_fps: float, dt: float, pull_limited: bool, floor_kt: float = 0.0) -> float:
+        """Slew the speed command toward its target; returns the acceleration asked (kt/s).
+
+        At most ``speed_ramp_kt_s`` either way, following a moving target (the final's
+        speeds) at its rate. With no thrust the acceleration is bought with path angle
+        (``a / g``), and a path angle changing at ``dgamma/dt`` asks ``V dgamma/dt / g`` of
+        normal load factor: the acceleration asked therefore rises at most at the jerk
+        ``speed_dn_g g^2 / V``, so neither the start of a speed-up nor the end of a
+        slow-down unloads the wing (below the load factor a turn needs; before the flare,
+        a push-over into a sink); the arrival is planned for (``a^2 <= 2 j |dV|``).
+        Falling (a pull) it is limited alike where ``pull_limited`` (the glide's capture of
+        best glide), else not: the final's speeds move with the plan from its start, and
+        following them late costs the plan's energy, while a pull keeps the load factor;
+        a slow-down eases onto ``floor_kt`` (the lowest the target goes: approach speed) as
+        onto a target, so that a target stopping there is not passed."""
+        s = self.settings
+        j = s.gains.speed_dn_g * G_FPS2 * G_FPS2 / vt_fps / FPS_PER_KT  # kt/s^2
+        target = self._speed_target_kt
+        rate = self._target_rate_kt_s
+        # the target's own rate (a step of it, a mode's new target, counts at most as the ramp)
+        moved = clamp((target - self._target_prev_kt) / dt, -s.speed_ramp_kt_s, s.speed_ramp_kt_s)
+        self._target_rate_kt_s = rate = rate + (moved - rate) * dt / (s.gains.speed_rate_tau_s + dt)
+        self._target_prev_kt = target
+        dv = target - self.speed_cmd_kt
+        a_des = clamp(rate + math.copysign(min(math.sqrt(2.0 * j * abs(dv)), abs(dv) / s.gains.speed_rate_tau_s), dv),
+                      -s.speed_ramp_kt_s, s.speed_ramp_kt_s)
+        if floor_kt > 0.0:
+            a_des = max(a_des, -math.sqrt(2.0 * j * max(self.speed_cmd_kt - floor_kt, 0.0)))
+        a = self._accel_cmd_kt_s
+        a = min(a_des, a + j * dt)
+        if pull_limited:
+            a = max(a, self._accel_cmd_kt_s - j * dt)
+        self.speed_cmd_kt += a * dt
+        self._accel_cmd_kt_s = a
+        return a
+
     def _flare_pitch_deg(self, theta: float, vs: float, gs: float, h_wheel: float, dt: float) -> float:
         s = self.settings
         gn = s.gains
@@ -391,6 +438,7 @@ class ControlLaw:
         self.final_height_error_ft = h_err
         if kcas is not None and kcas < self.speed_cmd_kt:
             self.speed_cmd_kt = float(kcas)
+            self._accel_cmd_kt_s = min(self._accel_cmd_kt_s, 0.0)
         self._planned_final = planned_final
         if not planned_final:
             self._drag_nominal = 0.0
@@ -463,8 +511,7 @@ class ControlLaw:
             target_v = vb + (va - vb) * flap_frac
         else:
             target_v = va  # the plan's speed: trading height for speed when low only digs deeper
-        ramp = s.speed_ramp_kt_s * dt
-        self.speed_cmd_kt += clamp(target_v - self.speed_cmd_kt, -ramp, ramp)
+        self._speed_target_kt = target_v  # slewed by _speed_reference
         slip_scale = clamp((h_agl_rw - s.slip_off_agl_ft) / max(s.slip_off_agl_ft, 1.0), 0.0, 1.0)
         return extra * s.max_slip_deg * _D2R * slip_scale
 
