@@ -60,7 +60,8 @@ class GuidedPath:
 
     ``n_plan`` points come from the trajectory (zero-length legs dropped); the
     last of them is the threshold. Extension points follow the centreline to
-    the runway end plus 1000 ft at runway elevation. The final leg is
+    the runway end plus 1000 ft, down the plan's last slope from its threshold
+    height to the runway elevation (the aim point), then at it. The final leg is
     re-referenced to cross the threshold ``threshold_crossing_ft`` above the
     runway (the difference from the plan's threshold height is taken out of
     it linearly in distance): a plan that does not quite close still ends on
@@ -103,6 +104,18 @@ class GuidedPath:
         seg = np.diff(allp[:, :2], axis=0)
         seglen = np.hypot(seg[:, 0], seg[:, 1])
         seglen[seglen < 1e-9] = 1e-9
+        s = np.concatenate([[0.0], np.cumsum(seglen)])
+        end = len(pts) - 1
+        final_z, arrival_error_ft = _referenced_heights(pts[:, 2], kinds, s[:end + 1], centreline.elevation_ft,
+                                                        threshold_crossing_ft)
+        allp[:end + 1, 2] = final_z
+        # past the threshold the height goes on down the final's slope to the runway (the aim
+        # point), not to it at the next point: a plan crossing 50 ft high dropped 50 ft in 100
+        # ft there, and the energy law dived from the flare's attitude just above the flare
+        h_end = max(final_z[end] - centreline.elevation_ft, 0.0)
+        slope = max((final_z[end - 1] - final_z[end]) / max(s[end] - s[end - 1], 1e-9), 0.0) if end else 0.0
+        past = s[end + 1:] - s[end]
+        allp[end + 1:, 2] = centreline.elevation_ft + (np.maximum(h_end - slope * past, 0.0) if slope > 0.0 else 0.0)
         u = seg / seglen[:, None]
         tang = np.empty((len(allp), 2))
         tang[0], tang[-1] = u[0], u[-1]
@@ -112,7 +125,6 @@ class GuidedPath:
         mid[bad] = u[1:][bad]
         norm[bad] = 1.0
         tang[1:-1] = mid / norm[:, None]
-        s = np.concatenate([[0.0], np.cumsum(seglen)])
         self.x, self.y, self.z, self.bank_deg = (allp[:, i].tolist() for i in range(4))
         # each point's turn: the first point of its run of one non-zero bank (-1 on straights)
         self.turn_id = turn_id = []
@@ -138,11 +150,7 @@ class GuidedPath:
         self.final_ratio = float(getattr(trajectory, "final_ratio", 0.0) or 0.0)
         #: height the plan arrives above the runway + threshold_crossing_ft at the threshold (a plan
         #: that does not quite close); taken out of the final's heights linearly
-        self.arrival_error_ft = self.z[self.n_plan - 1] - centreline.elevation_ft - threshold_crossing_ft
-        if self.final_start is not None and abs(self.arrival_error_ft) > 1.0:
-            span = max(self.s_threshold - self.s_final_start, 1.0)
-            for i in range(self.final_start + 1, self.n_plan):
-                self.z[i] -= self.arrival_error_ft * (self.s[i] - self.s_final_start) / span
+        self.arrival_error_ft = arrival_error_ft
 
     def project(self, k: int, x: float, y: float, window_ft: float) -> tuple[int, float, float]:
         """Closest segment j in [k, k + window]: (j, a_ft along it, cross-track e_ft + right).
@@ -191,6 +199,22 @@ class GuidedPath:
         """First segment index >= j whose end lies beyond along-path distance s_ft."""
         # the first end at or beyond s_ft among segments j..n-2 (s is non-decreasing), else the last
         return max(j, bisect_left(self.s, s_ft, j + 1, self.n_seg) - 1)
+
+
+def _referenced_heights(z: np.ndarray, kinds: np.ndarray, s: np.ndarray, elevation_ft: float,
+                        crossing_ft: float) -> tuple[np.ndarray, float]:
+    """The plan's heights with its final re-referenced to cross the threshold (its last
+    point) ``crossing_ft`` above ``elevation_ft`` (the difference taken out linearly in
+    distance along the final; unchanged without a FINAL leg), and that difference."""
+    z = np.array(z, dtype=float)
+    n = len(z)
+    error = float(z[-1] - elevation_ft - crossing_ft)
+    finals = [i for i in range(1, n) if kinds[i] == FINAL]
+    if finals and abs(error) > 1.0:
+        f0 = finals[0] - 1
+        span = max(float(s[-1] - s[f0]), 1.0)
+        z[f0 + 1:] -= error * (s[f0 + 1:] - s[f0]) / span
+    return z, error
 
 
 class Track:

@@ -60,3 +60,27 @@ def test_project_stops_early_with_the_full_scans_answer(seed):
         for _ in range(3):  # the same k and window again: the kept bounds
             assert path.project(k, x, y, window) == _project_full_scan(path, k, x, y, window)
             x, y = x + rng.normal(0, 30.0), y + rng.normal(0, 30.0)
+
+
+def test_past_the_threshold_the_height_goes_on_down_the_finals_slope():
+    """The final re-referenced to cross the threshold 50 ft high goes on down its slope to the
+    runway (the aim point), then along it: at d028e80 it dropped the 50 ft within the next
+    100 ft (1549, KTEB 24: the plan's height fell 30-47 ft under the aircraft just above the flare)."""
+    from planner.path import FINAL, STRAIGHT
+    from sim.path_following import Centreline
+
+    d = np.arange(6000.0, -1.0, -100.0)  # north to a threshold at y = 6000, a 1:10 final
+    pts = np.column_stack([np.zeros_like(d), 6000.0 - d, 20.0 + d / 10.0, np.zeros_like(d)])
+    kinds = np.where(d > 3000.0, STRAIGHT, FINAL)
+    cl = Centreline(0.0, 6000.0, 0.0, 20.0, 5000.0)
+    path = GuidedPath(Trajectory(pts, kinds), cl, threshold_crossing_ft=50.0)
+    z, s = np.array(path.z), np.array(path.s)
+    s_thr = path.s_threshold
+    assert z[path.n_plan - 1] == pytest.approx(70.0)  # crosses 50 ft above the runway
+    past = s > s_thr
+    slope = (z[path.n_plan - 2] - z[path.n_plan - 1]) / (s[path.n_plan - 1] - s[path.n_plan - 2])
+    assert np.all(np.diff(z) <= 1e-9)  # never climbs
+    assert np.all(z[past] >= 20.0 - 1e-9)
+    expected = np.maximum(70.0 - slope * (s[past] - s_thr), 20.0)
+    assert np.allclose(z[past], expected)
+    assert z[past][0] > 60.0 and z[-1] == pytest.approx(20.0)  # at the runway by the end
