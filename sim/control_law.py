@@ -54,6 +54,15 @@ Flare
     aligns the nose with the runway (de-crab; no aileron-rudder interconnect then:
     the controls are crossed on purpose), bank limited to ``min_bank_limit_deg``
     (half of it near the ground).
+Forced landing (mode ``forced``)
+    A plan whose final starts below the lowest flare height (``flare_min_ft``:
+    the plan of a site out of reach, its glide meeting the ground before its
+    final) is flown clean down to ``gear_commit_agl_ft``, where a site may still
+    come back in reach; there the only landing left is ahead: gear down, full
+    flaps, the speed slewed to the approach speed, the path still followed but
+    at most ``min_bank_limit_deg`` of bank (the flare's too), then the flare as
+    from a final, de-crabbed along the ground track (not a runway's heading). Gliding on clean struck the ground at best-glide
+    speed, gear up, often in a turn.
 Ditching (a water site, :meth:`ControlLaw.set_ditching`)
     The same modes with the gear kept up, the flaps at most ``ditching_flap_norm``
     (the profile's ditching flaps) and a flare whose hold-off floor rises toward
@@ -112,9 +121,11 @@ from sim.path_following import MIN_SPEED_FPS, GuidedPath, Track, clamp, l1_bank_
 _D2R = RAD_PER_DEG
 _R2D = DEG_PER_RAD
 
-#: Guidance modes, in the order they are normally flown; AT_REST ends the flight.
+#: Guidance modes, in the order they are normally flown; AT_REST ends the flight. FORCED
+#: (a forced landing ahead) replaces the final when the plan's final cannot be reached.
 GLIDE, FINAL_APPROACH, FLARE, ROLLOUT, AT_REST = "glide", "final", "flare", "rollout", "at_rest"
-AIRBORNE_MODES = (GLIDE, FINAL_APPROACH, FLARE)
+FORCED = "forced"
+AIRBORNE_MODES = (GLIDE, FINAL_APPROACH, FORCED, FLARE)
 
 
 class AircraftState:
@@ -179,6 +190,10 @@ class ControlLaw:
         self._t_touchdown: float | None = None
         self._t_nose: float | None = None
         self.final_height_error_ft: float | None = None
+        #: a forced landing: the height above the runway it began at, and how high the plan's
+        #: final started (below the lowest flare height: out of reach); None otherwise
+        self.forced_at_ft: float | None = None
+        self.forced_final_height_ft: float | None = None
         self.bank_cmd_deg = 0.0
         self.pitch_cmd_deg = 0.0
         self.ditching = False
@@ -233,9 +248,11 @@ class ControlLaw:
             near_end = s.min_final_ft > 0 and path.s_threshold - s_along <= s.min_final_ft
             if at_final or near_end or j >= path.n_plan - 1:
                 mode = self._enter_final(h_err, at_final, cmd, path.final_ratio, vc)
-        if mode in (GLIDE, FINAL_APPROACH) and h_wheel <= clamp(s.flare_tau_s * max(-vs, 0.0),
-                                                                 s.flare_min_ft, s.flare_max_ft) and (
-                mode == FINAL_APPROACH or h_wheel <= s.flare_min_ft):
+            elif h - elev_rw < s.gear_commit_agl_ft and final_out_of_reach(path, s.flare_min_ft):
+                mode = self._enter_forced(h - elev_rw, path, cmd)
+        if mode in (GLIDE, FINAL_APPROACH, FORCED) and h_wheel <= clamp(s.flare_tau_s * max(-vs, 0.0),
+                                                                         s.flare_min_ft, s.flare_max_ft) and (
+                mode != GLIDE or h_wheel <= s.flare_min_ft):
             # from the glide only at the lowest flare height: a plan whose final starts low
             # flies its last turn at about flare_max_ft, and flaring there (1549 t+40: 104 ft,
             # 6,751 ft before KTEB 24) ends the flight short of the final it still had
@@ -250,6 +267,10 @@ class ControlLaw:
             v_cmd_tas = vt * self.speed_cmd_kt / max(vc, 1.0)
             e_err = h_err + (vt * vt - v_cmd_tas * v_cmd_tas) / (2.0 * G_FPS2)
             beta_cmd = self._energy(e_err, h_agl_rw, dt, self._approach_kcas(path, s_along, vc, vt), st, cmd)
+        elif mode == FORCED:
+            # no energy to manage: slow to the approach speed for the least energy at touchdown
+            ramp = s.speed_ramp_kt_s * dt
+            self.speed_cmd_kt += clamp(float(self.profile.approach_kt) - self.speed_cmd_kt, -ramp, ramp)
         elif mode == GLIDE:
             self.speed_cmd_kt = float(self.profile.best_glide_kt)
             if s.flap_lead_s > 0.0:
@@ -273,6 +294,10 @@ class ControlLaw:
             decrab = mode == FLARE and h_wheel <= s.decrab_ft
             if decrab:
                 lim = gn.min_bank_limit_deg * _D2R * clamp(h_wheel / max(s.flare_min_ft, 1.0), 0.5, 1.0)
+            if self.forced_at_ft is not None:
+                # landing ahead: wings almost level (a turn toward the path of a site out of reach
+                # buys nothing and, low, strikes a wing tip: 1549 damaged, 50 deg at 450 ft)
+                lim = min(lim, gn.min_bank_limit_deg * _D2R)
             lim = min(lim, gn.max_bank_deg * _D2R)
             phi_cmd = clamp(phi_cmd, -lim, lim)
             err = phi_cmd - phi
@@ -291,7 +316,11 @@ class ControlLaw:
             # yaw
             r_turn = G_FPS2 / vt * math.sin(phi) * math.cos(theta)
             if decrab:
-                psi_err = wrap_pi(cl.heading_grid_deg * _D2R - trk.psi_grid_rad)
+                # the nose along the runway, or landing ahead along the way the aircraft goes
+                # (the runway's heading there yawed the A320G 20 deg and put a wing tip down)
+                along = math.atan2(trk.vx_fps, trk.vy_fps) if self.forced_at_ft is not None else \
+                    cl.heading_grid_deg * _D2R
+                psi_err = wrap_pi(along - trk.psi_grid_rad)
                 b_err = psi_err  # as if beta_cmd = beta - psi_err: rudder aligns the nose (de-crab)
                 r_turn = 0.0
             else:
@@ -402,6 +431,17 @@ class ControlLaw:
             self._gear_cmd = 1.0
             cmd.gear = 1.0
         return FINAL_APPROACH
+
+    def _enter_forced(self, h_agl_rw: float, path: GuidedPath, cmd: Commands) -> str:
+        """The plan's final is out of reach (see :func:`final_out_of_reach`): land ahead, gear
+        down and full flaps now, so the touchdown is on the wheels at the approach speed."""
+        self.forced_at_ft = h_agl_rw
+        self.forced_final_height_ft = path.z[path.final_start] - path.centreline.elevation_ft
+        self._planned_final = False
+        self._gear_cmd = 1.0
+        cmd.gear = 1.0
+        cmd.flap = self.settings.full_flap_cmd_norm
+        return FORCED
 
     def _approach_kcas(self, path: GuidedPath, s_along: float, vc: float, vt_fps: float) -> float:
         """Dirty-configuration speed at ``s_along``: approach speed, or on a plan that
@@ -532,6 +572,14 @@ class ControlLaw:
         if gs < s.stop_speed_fps:
             self.mode = AT_REST
         return theta_cmd_deg
+
+
+def final_out_of_reach(path: GuidedPath, flare_min_ft: float) -> bool:
+    """True when the plan's final starts below the lowest height a flare begins from (the
+    plan of a site out of reach: its glide meets the ground before its final): the ground
+    comes first, and the only landing left is ahead. A plan without a final is never."""
+    k = path.final_start
+    return k is not None and path.z[k] - path.centreline.elevation_ft < flare_min_ft
 
 
 def rollout_brake_norm(gs_fps: float, brake_norm: float, full_fps: float) -> float:

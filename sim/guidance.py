@@ -19,7 +19,7 @@ from dataclasses import dataclass, fields
 from core.units import DEG_PER_RAD
 from planner.path import Trajectory
 from sim.autopilot_settings import AircraftSettings, settings_for
-from sim.control_law import AIRBORNE_MODES, AT_REST, FINAL_APPROACH, FLARE, GLIDE, ROLLOUT, ControlLaw  # noqa: F401
+from sim.control_law import AIRBORNE_MODES, AT_REST, FINAL_APPROACH, FLARE, FORCED, GLIDE, ROLLOUT, ControlLaw  # noqa: F401
 from sim.jsbsim_io import AutopilotIO
 from sim.path_following import Centreline, GuidedPath, PathFollower
 

@@ -45,7 +45,7 @@ from aircraft.energy import kinetic_height_ft
 from core.atmosphere import planning_tas_kt
 from sim.autopilot_settings import settings_for
 from sim.fly import Flight, Observation, runway_of
-from sim.guidance import AIRBORNE_MODES, GLIDE
+from sim.guidance import AIRBORNE_MODES, FORCED, GLIDE
 from sim.outcomes import CRASHED, DITCHED, INTERRUPTED, LANDED, NO_REACHABLE_SITE, STOPPED, TOUCHED_DOWN
 from sim.off_airport import OffAirportDecision
 from sim.outputs import DeferSigint
@@ -192,8 +192,16 @@ class ClosedLoop:
             if not self._frozen:
                 self._frozen = True
                 config = "gear up, ditching flaps" if self.flight.runway.water else "gear down, flaps"
-                self._event(obs.t_s, "config",
-                            f"final approach to {self.current.site.label}: {config}; plan frozen")
+                law = self.flight.guidance.law
+                if obs.status.mode == FORCED:
+                    self._event(obs.t_s, "forced_landing",
+                                f"forced landing ahead at {law.forced_at_ft:,.0f} ft above the runway: the final to "
+                                f"{self.current.site.label} would start {abs(law.forced_final_height_ft):,.0f} ft "
+                                f"{'above' if law.forced_final_height_ft >= 0 else 'below'} it, under the lowest "
+                                f"flare height; {config}, approach speed; plan frozen")
+                else:
+                    self._event(obs.t_s, "config",
+                                f"final approach to {self.current.site.label}: {config}; plan frozen")
             return
         if not self.scenario.replan:
             return

@@ -102,6 +102,7 @@ EVENT_LEVELS = {
     "g0_update": "INFO",
     "touchdown": "INFO",
     "no_reachable_site": "WARN",
+    "forced_landing": "WARN",
     "interrupted": "WARN",
     "error": "ERROR",
 }
