@@ -279,8 +279,8 @@ class ControlLaw:
             beta_cmd = self._energy(e_err, h_agl_rw, dt, self._approach_kcas(path, s_along, vc, vt), st, cmd)
         elif mode == FORCED:
             # no energy to manage: slow to the approach speed for the least energy at touchdown
-            ramp = s.speed_ramp_kt_s * dt
-            self.speed_cmd_kt += clamp(float(self.profile.approach_kt) - self.speed_cmd_kt, -ramp, ramp)
+            # (the reference slews there, _speed_reference)
+            self._speed_target_kt = float(self.profile.approach_kt)
         elif mode == GLIDE:
             self._speed_target_kt = float(self.profile.best_glide_kt)
             if s.flap_lead_s > 0.0:
