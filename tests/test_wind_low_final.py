@@ -95,7 +95,9 @@ def test_the_first_plan_is_made_in_the_wind_measured_at_the_start():
     "since the speed capture keeps the wing loaded (88bb300) the flight keeps ~40 ft more energy and at "
     "t = 101 s KTEB 24 is reachable with a final 96 ft (wheels) above the threshold; it lands on the runway "
     "but at 9.8 ft/s: flaps frozen at 27 % (the final starts below config_freeze_agl_ft, 400 ft), 11.7 deg "
-    "of alpha at 138 KCAS against the 9 deg touchdown pitch (open: the low final's configuration)"))
+    "of alpha at 138 KCAS against the 9 deg touchdown pitch (9.7 ft/s at 00547ed; full flaps for a final "
+    "begun below the freeze height instead: 4,199 ft short at 163 KCAS; open: the approach speed of the "
+    "flaps flown, for the guidance and the planner's final-energy budget)"))
 def test_1549_from_t40_in_the_day_wind_is_never_called_reachable():
     """Flown, runways only: no site reachable from the first plan on, and never called so
     after (it was at t = 0 and again at the last turn's end, 93 ft above KTEB 24)."""
