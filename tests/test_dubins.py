@@ -5,12 +5,23 @@ from functools import partial
 
 import numpy as np
 import pytest
-from hypothesis import assume, given, settings, strategies as st
+from hypothesis import assume, example, given, settings, strategies as st
 from scipy.optimize import brentq
 
 from planner import dubins
 
 TWO_PI = 2 * math.pi
+
+
+def _same(a, b) -> bool:
+    """Equal element for element, a NaN equal to a NaN: the compiled kernel and the Python
+    reference are the same operations, so a degenerate input (found lengths 5e-302 ft apart
+    in w: a slope that overflows) gives NaN in both, and NaN != NaN is not a difference."""
+    if isinstance(a, float) and isinstance(b, float):
+        return a == b or (math.isnan(a) and math.isnan(b))
+    if isinstance(a, (tuple, list)) and isinstance(b, (tuple, list)):
+        return type(a) is type(b) and len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b))
+    return a == b
 
 
 def _wrap_deg(a):
@@ -287,7 +298,7 @@ def test_compiled_wind_intercept_is_the_python_one_bit_for_bit(start, r, gx, gy,
     args = (gx, gy, h_air, wx, wy, v, t_sp, l0, 0.01, fast)
     want = _settle_py(dubins.shortest_from_py(start, r), start, r, *args)
     got = kernel.intercept(*start, r, *args)
-    assert got == want
+    assert _same(got, want)
 
 
 def test_compiled_wind_intercept_rejects_bad_arguments():
@@ -334,13 +345,15 @@ def test_compiled_word_intercept_is_the_python_one_bit_for_bit(start, r, gx, gy,
     want = _intercept_word_py(start, gx, gy, h_air, r, (word, branch), _AirMass(wx, wy, v, v), t_sp, l0)
     got = kernel.intercept_word(*start, r, gx, gy, h_air, word, branch, wx, wy, v, t_sp, l0, INTERCEPT_TOL_FT,
                                 INTERCEPT_ITERATIONS)
-    assert got == want
+    assert _same(got, want)
 
 
 @settings(max_examples=800, deadline=None)
 @given(st.tuples(_coord, _coord, st.floats(0, 359.999)), st.floats(1500, 12000), _coord, _coord,
        st.floats(0, 359.999), st.floats(-120, 120), st.floats(-120, 120), st.floats(250, 450), st.floats(0, 600),
        st.lists(st.tuples(st.floats(-3000, 30000), st.floats(0, 150000)), max_size=6), st.floats(-3000, 30000))
+@example((0.0, 0.0, 0.0), 1500.0, 0.0, 0.0, 0.0, 0.0, 0.0, 250.0, 0.0,
+         [(0.0, 0.0), (-4.926194448581735e-302, 140569.0)], -63.0)  # found by Hypothesis: NaN in both
 def test_compiled_settle_step_is_the_python_one_bit_for_bit(start, r, gx, gy, h_air, wx, wy, v, t_sp, found, w):
     """planner._dubins_fast.settle_step (the guess from the lengths found, the intercept, the
     insertion) does what planner.trajectory._settle_step_py does, to the lists too."""
@@ -354,4 +367,4 @@ def test_compiled_settle_step_is_the_python_one_bit_for_bit(start, r, gx, gy, h_
     args = (gx, gy, h_air, wx, wy, v, t_sp)
     want = _settle_step_py(settle, *args, ws, ls, w, 0.01, 8)
     got = kernel.settle_step(*start, r, *args, ws2, ls2, w, 0.01, 8)
-    assert (got, ws2, ls2) == (want, ws, ls)
+    assert _same((got, ws2, ls2), (want, ws, ls))
