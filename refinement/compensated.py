@@ -439,22 +439,25 @@ class CompensatedEstimator:
         # the induced share follows the g0 found, and so do the charges that scale with it
         needs_g = any(comp_sd) or wind is not None
         passes = 1 + (g_ref is not None or needs_g) + (g_now is None and needs_g)
+        # the parts that do not follow g0, made once for every pass
+        fixed = {"altitude": np.diag(np.minimum(np.full(n, p.alt_sd_ft ** 2), sd_ft ** 2)),
+                 "airspeed": np.diag(sd_ft ** 2 - np.minimum(p.alt_sd_ft ** 2, sd_ft ** 2))}
+        if wind is not None:
+            # the wind error enters the energy and, through the airspeed, the distance u:
+            # the residual E - c + u / g0 moves by dE + du / g0
+            jac, wind_cov, wind_along = wind
+            jac_wind = jac @ wind_cov
+            fixed["wind, energy"] = jac_wind @ jac.T
         for _ in range(passes):
             f = factor if g_ref is None else _scaled_factor(factor, pts[:, 8], g_now / g_ref)
             f = f * pts[:, 7]  # the sideslip's drag
             u = _cumulative(v_fps / f / delta, dt)  # level-equivalent air distance
-            parts = {"altitude": np.diag(np.minimum(np.full(n, p.alt_sd_ft ** 2), sd_ft ** 2)),
-                     "airspeed": np.diag(sd_ft ** 2 - np.minimum(p.alt_sd_ft ** 2, sd_ft ** 2))}
-            if wind is not None:
-                # the wind error enters the energy and, through the airspeed, the distance u:
-                # the residual E - c + u / g0 moves by dE + du / g0
-                jac, wind_cov, along = wind
-                parts["wind, energy"] = jac @ wind_cov @ jac.T
-                if g_now is not None:
-                    jac_u = _cumulative_jacobian(along / (f * delta)[:, None], dt, weights) / g_now
-                    parts["wind, air distance"] = jac_u @ wind_cov @ jac_u.T
-                    cross = jac @ wind_cov @ jac_u.T
-                    parts["wind, cross"] = cross + cross.T
+            parts = dict(fixed)
+            if wind is not None and g_now is not None:
+                jac_u = _cumulative_jacobian(wind_along / (f * delta)[:, None], dt, weights) / g_now
+                parts["wind, air distance"] = jac_u @ wind_cov @ jac_u.T
+                cross = jac_wind @ jac_u.T
+                parts["wind, cross"] = cross + cross.T
             if g_now is not None and (pts[:, 9:12] != 0.0).any():
                 # the airspeed's and the load factor's noise move each point's factor, and so
                 # the level-equivalent distance after it: du / g0 in the residual

@@ -214,9 +214,10 @@ class WindEstimator:
         self._t: float | None = None
         self.updates = 0
         self.last: WindEstimate | None = None
-        #: every measured sample: t, filtered state, covariance, GNSS velocity (the smoother's input)
-        self._history: deque[tuple[float, np.ndarray, np.ndarray, tuple[float, float, float]]] = \
-            deque(maxlen=HISTORY_SAMPLES)
+        #: every measured sample: t, filtered state, covariance, GNSS velocity (the smoother's
+        #: input) and its link to the sample before (:func:`_smoother_link`; None for the first)
+        self._history: deque[tuple[float, np.ndarray, np.ndarray, tuple[float, float, float],
+                                   tuple[np.ndarray, np.ndarray] | None]] = deque(maxlen=HISTORY_SAMPLES)
 
     def update(self, t_s: float, tas_kt: float, heading_deg: float, gnss_vn_fps: float, gnss_ve_fps: float,
                gnss_vd_fps: float = 0.0, pitch_deg: float = 0.0, bank_deg: float = 0.0,
@@ -246,7 +247,12 @@ class WindEstimator:
             self.updates += 1
             if self._history and self._history[-1][0] == t_s:
                 self._history.pop()
-            self._history.append((t_s, kf.x[:, 0].copy(), kf.P.copy(), (gnss_vn_fps, gnss_ve_fps, vd)))
+            P = kf.P.copy()
+            link = None
+            if self._history:
+                t_prev, _, p_prev = self._history[-1][:3]
+                link = _smoother_link(p_prev, t_s - t_prev, p.wind_walk_fps_per_sqrt_s ** 2)
+            self._history.append((t_s, kf.x[:, 0].copy(), P, (gnss_vn_fps, gnss_ve_fps, vd), link))
         self.last = self._estimate(t_s)
         return self.last
 
@@ -261,20 +267,20 @@ class WindEstimator:
         if not hist:
             return None
         n = len(hist)
-        q2 = self.params.wind_walk_fps_per_sqrt_s ** 2
-        x = np.array([h[1] for h in hist])
-        P = np.array([h[2] for h in hist])
-        dt = np.diff([h[0] for h in hist])
-        predicted = P[:-1] + np.diag([q2, q2, 0.0]) * dt[:, None, None]
-        # F = I: the prediction is the filtered state; pinv: a state with no uncertainty (a
-        # heading-bias prior of 0, "none assumed") gets no smoother gain, not a singular inverse
-        gains = P[:-1] @ np.linalg.pinv(predicted, hermitian=True)
-        xs, Ps = x.copy(), P.copy()
+        # each sample's link to the one before was made once, as it was measured (the
+        # filtered covariances do not change after): only the backward pass is per call
+        predicted = [h[4][0] for h in hist[1:]]
+        gains = [h[4][1] for h in hist[1:]]
+        x = [h[1] for h in hist]
+        P = [h[2] for h in hist]
+        xs, Ps = list(x), list(P)
         for k in range(n - 2, -1, -1):
             g = gains[k]
             xs[k] = x[k] + g.dot(xs[k + 1] - x[k])
             Ps[k] = P[k] + g.dot(Ps[k + 1] - predicted[k]).dot(g.T)
-        return SmoothedWind(np.array([h[0] for h in hist]), xs[:, :2], np.array([h[3] for h in hist]), Ps, gains)
+        gains_array = np.array(gains) if gains else np.empty((0, 3, 3))
+        return SmoothedWind(np.array([h[0] for h in hist]), np.array(xs)[:, :2], np.array([h[3] for h in hist]),
+                            np.array(Ps), gains_array)
 
     def _estimate(self, t_s: float) -> WindEstimate:
         x, P = self._kf.x[:, 0], self._kf.P
@@ -292,6 +298,16 @@ class WindEstimator:
             from_sd = 180.0
         return WindEstimate(t_s, n, e, from_deg, speed_kt, speed_sd, from_sd, math.degrees(float(x[2])), self.updates,
                             float(P[0, 0]), float(P[1, 1]), float(P[0, 1]))
+
+
+def _smoother_link(p_prev: np.ndarray, dt_s: float, q2: float) -> tuple[np.ndarray, np.ndarray]:
+    """The Rauch-Tung-Striebel link from a sample (filtered covariance ``p_prev``) to the
+    next, ``dt_s`` later, of a random walk of ``q2`` (ft/s)^2 per s: the predicted covariance
+    and the smoother gain. F = I: the prediction is the filtered state; pinv: a state with no
+    uncertainty (a heading-bias prior of 0, "none assumed") gets no smoother gain, not a
+    singular inverse."""
+    predicted = p_prev + np.diag([q2, q2, 0.0]) * dt_s
+    return predicted, p_prev @ np.linalg.pinv(predicted, hermitian=True)
 
 
 #: Navigation airspeed from the wind filter's first measurement on: its covariance says

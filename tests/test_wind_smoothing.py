@@ -260,3 +260,53 @@ def test_the_standard_error_budget_adds_up_to_the_standard_error():
     total = sum(math.copysign(v * v, v) for v in budget.values())
     assert math.sqrt(total) * out.g0 == pytest.approx(out.se, rel=1e-6)
     assert budget["wind, energy"] > 0.1 * math.sqrt(total)
+
+
+def _smoothed_whole_window(wf: WindEstimator, since_s: float) -> SmoothedWind | None:
+    """The smoother as it was computed before each sample's link was kept: every gain and
+    predicted covariance of the window recomputed per call, batched (the reference)."""
+    hist = [h for h in wf._history if h[0] >= since_s]
+    if not hist:
+        return None
+    n = len(hist)
+    q2 = wf.params.wind_walk_fps_per_sqrt_s ** 2
+    x = np.array([h[1] for h in hist])
+    P = np.array([h[2] for h in hist])
+    dt = np.diff([h[0] for h in hist])
+    predicted = P[:-1] + np.diag([q2, q2, 0.0]) * dt[:, None, None]
+    gains = P[:-1] @ np.linalg.pinv(predicted, hermitian=True)
+    xs, Ps = x.copy(), P.copy()
+    for k in range(n - 2, -1, -1):
+        g = gains[k]
+        xs[k] = x[k] + g.dot(xs[k + 1] - x[k])
+        Ps[k] = P[k] + g.dot(Ps[k + 1] - predicted[k]).dot(g.T)
+    return SmoothedWind(np.array([h[0] for h in hist]), xs[:, :2], np.array([h[3] for h in hist]), Ps, gains)
+
+
+@pytest.mark.parametrize("bias_sd_deg", [0.5, 0.0])
+def test_smoothed_from_kept_links_is_the_whole_window_computation_bit_for_bit(bias_sd_deg):
+    """Each sample's smoother link (predicted covariance, gain) is made once, as it is
+    measured; the smoothed wind is the one recomputed over the whole window per call, to
+    the last bit: uneven steps, a dropout, a sample replaced at the same time, windows
+    starting mid-history and the history's rolling out (more than HISTORY_SAMPLES)."""
+    from refinement.wind import HISTORY_SAMPLES, WindParams
+
+    rng = np.random.default_rng(7)
+    wf = WindEstimator(WindParams(heading_bias_sd_deg=bias_sd_deg))
+    t = 0.0
+    for k in range(HISTORY_SAMPLES + 40):
+        t += float(rng.choice([0.5, 1.0, 1.0, 2.0]))
+        hdg = (k * 4.0) % 360.0
+        an, ae = 360.0 * math.cos(math.radians(hdg)), 360.0 * math.sin(math.radians(hdg))
+        tas = math.nan if k % 37 == 5 else 360.0 / FPS_PER_KT + 1.5 * rng.standard_normal()
+        for _ in range(2 if k % 29 == 3 else 1):  # twice at one time: the sample replaced
+            wf.update(t, tas, hdg, an + WIND_NE_FPS[0] + 0.5 * rng.standard_normal(),
+                      ae + WIND_NE_FPS[1] + 0.5 * rng.standard_normal(), 1.0, 2.0, 5.0, 0.3)
+        if k % 13 == 0:
+            for since in (0.0, t - 44.0, t - 3.0, t):
+                want, got = _smoothed_whole_window(wf, since), wf.smoothed(since)
+                for a, b in zip((want.t_s, want.ne_fps, want.gnss_fps, want.cov_fps2, want.gains),
+                                (got.t_s, got.ne_fps, got.gnss_fps, got.cov_fps2, got.gains)):
+                    assert a.shape == b.shape and np.array_equal(a, b)
+                assert np.array_equal(want.horizontal_cov_fps2(), got.horizontal_cov_fps2())
+    assert wf.smoothed(t + 1.0) is None
