@@ -199,11 +199,20 @@ class PlannedPath:
     #: the steady wind the plan was made in (x east, y north of the frame, ft/s toward);
     #: lengths are in the air mass, the trajectory is the ground track (module doc, "Wind")
     wind_xy_fps: tuple[float, float] = (0.0, 0.0)
-    #: in wind, how far from the threshold the ground track ends (ft; 0 in still air)
-    ground_miss_ft: float = 0.0
+    #: in wind, how far from the threshold the ground track ends (ft; 0 in still air), or
+    #: what :attr:`ground_miss_ft` integrates it from on first use (an unreachable plan's)
+    _ground_miss: object = field(default=0.0, repr=False)
     #: a plan reachable only with its final starting below the least final height: by how
     #: much (ft, > 0); 0 for every other plan (module doc, "The least final height")
     low_final_ft: float = 0.0
+
+    @cached_property
+    def ground_miss_ft(self) -> float:
+        """In wind, how far from the threshold the ground track ends (ft; 0 in still air):
+        what decides a plan called reachable, integrated on first use for the others
+        (most of a replan's candidates, never asked)."""
+        miss = self._ground_miss
+        return miss if isinstance(miss, float) else float(_ground_end_miss_ft(*miss))
 
     @property
     def final_height_ft(self) -> float:
@@ -1399,13 +1408,15 @@ def _build(start, threshold, path, n_spiral, direction, e_ft, final_drop_ft, g_t
         # kinetic) can come out of the solve a few 1e-7 ft below it
         legs.append(("S", e_ft, FINAL, max(final_drop_ft, 0.0) / e_ft, r, 0.0))
     total = sum(leg[1] for leg in legs)
-    ground_miss_ft = 0.0
-    if wind is not None:
-        ground_miss_ft = _ground_end_miss_ft(start, threshold, legs, wind)
-        if reachable and ground_miss_ft > EXACT_TOLERANCE_FT:
+    ground_miss: object = 0.0
+    if wind is not None and not reachable:
+        ground_miss = (start, threshold, legs, wind)  # PlannedPath.ground_miss_ft, on first use
+    elif wind is not None:
+        ground_miss = float(_ground_end_miss_ft(start, threshold, legs, wind))
+        if ground_miss > EXACT_TOLERANCE_FT:
             reachable, family = False, ""
             deficit_ft = max(deficit_ft, EXACT_TOLERANCE_FT)
-    return PlannedPath(
+    return _planned_path(
         reachable=reachable, arrival_error_ft=float(arrival_error_ft), deficit_ft=float(deficit_ft),
         length_ft=float(total), turns=path.turns + n_spiral, spiral_turns=n_spiral,
         spiral_direction=direction, extension_ft=float(e_ft), bank_deg=bank_deg, radius_ft=r,
@@ -1415,8 +1426,17 @@ def _build(start, threshold, path, n_spiral, direction, e_ft, final_drop_ft, g_t
         excess_ft=float(excess_ft), final_ratio=float(final_ratio) if e_ft > 0.0 else 0.0, family=family,
         spiral_bank_deg=float(spiral_bank_deg), spiral_radius_ft=float(spiral_r),
         wind_xy_fps=(0.0, 0.0) if wind is None else (wind.wx_fps, wind.wy_fps),
-        ground_miss_ft=float(ground_miss_ft),
+        _ground_miss=ground_miss, low_final_ft=0.0,
     )
+
+
+def _planned_path(**fields) -> PlannedPath:
+    """``PlannedPath(**fields)`` given every field, without the frozen dataclass's
+    ``__init__`` (a ``object.__setattr__`` per field, 21 of them, twice per candidate of
+    every replan: a third of :func:`_build`): the same instance."""
+    path = object.__new__(PlannedPath)
+    path.__dict__.update(fields)
+    return path
 
 
 def _drift(wind: _AirMass | None) -> tuple[float, float, float, float] | None:

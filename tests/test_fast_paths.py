@@ -78,3 +78,45 @@ def test_scalar_heading_conversion_is_the_array_one():
         assert frame.true_to_grid_deg(float(lats[i]), float(lons[i]), float(heads[i])) == pytest.approx(arr[i], abs=1e-12)
     with pytest.raises(ValueError, match="antipode"):
         frame.true_to_grid_deg(-40.78, 106.13, 0.0)
+
+
+def test_planned_path_without_init_is_the_dataclass_one():
+    """planner.trajectory._planned_path (PlannedPath without the frozen __init__) makes the
+    instance PlannedPath(**fields) makes, given every field; _build gives every field."""
+    from dataclasses import fields as dc_fields
+
+    from aircraft.model import GlideModel
+    from planner.path import Pose
+    from planner.trajectory import PlannedPath, _planned_path, plan_paths
+
+    model = GlideModel.with_dirty_ratio(17.25, 9.0, steep_g=5.0)
+    thresholds = [Pose(0, 0, 20, 44), Pose(9000, -4000, 10, 220), Pose(-60000, 2000, 0, 310)]
+    paths = plan_paths(Pose(-20000, 30000, 6000, 180), thresholds, model, 30, 210, final_energy_ft=1179.4,
+                       wind_xy_fps=(25.0, -18.0), path_tas_kt=230.0, final_tas_kt=190.0)
+    names = {f.name for f in dc_fields(PlannedPath)}
+    for p in paths:
+        kw = {n: p.__dict__[n] for n in names}
+        assert set(p.__dict__) >= names
+        assert PlannedPath(**kw).__dict__ == _planned_path(**kw).__dict__
+
+
+def test_an_unreachable_plans_ground_miss_is_integrated_on_first_use():
+    """In wind an unreachable plan's ground miss is integrated when asked, the same doubles
+    as at the build; a reachable plan's at the build (it decides the plan)."""
+    from aircraft.model import GlideModel
+    from planner.path import Pose
+    from planner.trajectory import _air_mass, _ground_end_miss_ft, plan_paths
+
+    model = GlideModel.with_dirty_ratio(17.25, 9.0, steep_g=5.0)
+    start = Pose(-20000, 30000, 6000, 180)
+    thresholds = [Pose(0, 0, 20, 44), Pose(-150000, 2000, 0, 310)]  # the second out of reach
+    reach, far = plan_paths(start, thresholds, model, 30, 210, final_energy_ft=1179.4, wind_xy_fps=(25.0, -18.0),
+                            path_tas_kt=230.0, final_tas_kt=190.0)
+    assert reach.reachable and isinstance(reach._ground_miss, float) and reach.ground_miss_ft == reach._ground_miss
+    assert not far.reachable and isinstance(far._ground_miss, tuple)
+    wind = _air_mass((25.0, -18.0), 210, 230.0, 190.0)
+    s, t, legs, w = far._ground_miss
+    assert (s, t) == (start, thresholds[1]) and w == wind
+    assert far.ground_miss_ft == float(_ground_end_miss_ft(start, thresholds[1], legs, wind))
+    still = plan_paths(start, thresholds, model, 30, 210, final_energy_ft=1179.4)
+    assert [p.ground_miss_ft for p in still] == [0.0, 0.0]
