@@ -545,10 +545,11 @@ class CompensatedEstimator:
         jac = -((k < i)[:, :, None] * du[None] + ((k >= 1) & (k <= i))[:, :, None] * du_prev[None]) / (2.0 * G_FPS2)
         jac = jac.reshape(n, 2 * n)
         full = smoothed.horizontal_cov_fps2()
-        sel = np.repeat(2 * rows, 2) + np.tile([0, 1], n)
+        every = n == len(smoothed.t_s) and bool((rows == np.arange(n)).all())  # the window is the smoothed stretch
+        sel = None if every else np.repeat(2 * rows, 2) + np.tile([0, 1], n)
         # the airspeed's share: d |v_a,k| / d w_k = -(horizontal v_a,k) / |v_a,k|
         along = -air[:, :2] / np.maximum(v_fps, 1e-9)[:, None]
-        return v_fps, energy, white, (jac, full[np.ix_(sel, sel)], along)
+        return v_fps, energy, white, (jac, full if sel is None else full[np.ix_(sel, sel)], along)
 
     def _noise_floor_ft(self, v_fps, tas_sd_kt):
         """What the sensor noise model alone puts on a point's energy height: the altitude's

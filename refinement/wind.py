@@ -186,14 +186,16 @@ class SmoothedWind:
         for ``i < j``, ``C`` the smoother gains."""
         n = len(self.t_s)
         out = np.empty((2 * n, 2 * n))
+        by_sample = out.reshape(n, 2, n, 2)  # a view: [i, a, j, b] is out[2 i + a, 2 j + b]
         blocks = np.empty((3, 3 * n))  # block j: cov(x_i, x_j) for the current i <= j
+        per_block = blocks.reshape(3, n, 3)  # a view: [a, j, b] is blocks[a, 3 j + b]
         for i in range(n - 1, -1, -1):
             if i < n - 1:
                 blocks[:, 3 * (i + 1):] = self.gains[i] @ blocks[:, 3 * (i + 1):]
             blocks[:, 3 * i: 3 * i + 3] = self.cov_fps2[i]
-            row = blocks[:2].reshape(2, n, 3)[:, i:, :2].reshape(2, 2 * (n - i))
-            out[2 * i: 2 * i + 2, 2 * i:] = row
-            out[2 * i:, 2 * i: 2 * i + 2] = row.T
+            row = per_block[:2, i:, :2]  # [a, j - i, b]: cov(x_i[a], x_j[b]), horizontal
+            by_sample[i, :, i:, :] = row
+            by_sample[i:, :, i, :] = row.transpose(1, 2, 0)
         return out
 
 

@@ -283,12 +283,28 @@ def _smoothed_whole_window(wf: WindEstimator, since_s: float) -> SmoothedWind | 
     return SmoothedWind(np.array([h[0] for h in hist]), xs[:, :2], np.array([h[3] for h in hist]), Ps, gains)
 
 
+def _horizontal_cov_by_rows(sm: SmoothedWind) -> np.ndarray:
+    """SmoothedWind.horizontal_cov_fps2 as it was written, each row block copied out (the reference)."""
+    n = len(sm.t_s)
+    out = np.empty((2 * n, 2 * n))
+    blocks = np.empty((3, 3 * n))
+    for i in range(n - 1, -1, -1):
+        if i < n - 1:
+            blocks[:, 3 * (i + 1):] = sm.gains[i] @ blocks[:, 3 * (i + 1):]
+        blocks[:, 3 * i: 3 * i + 3] = sm.cov_fps2[i]
+        row = blocks[:2].reshape(2, n, 3)[:, i:, :2].reshape(2, 2 * (n - i))
+        out[2 * i: 2 * i + 2, 2 * i:] = row
+        out[2 * i:, 2 * i: 2 * i + 2] = row.T
+    return out
+
+
 @pytest.mark.parametrize("bias_sd_deg", [0.5, 0.0])
 def test_smoothed_from_kept_links_is_the_whole_window_computation_bit_for_bit(bias_sd_deg):
     """Each sample's smoother link (predicted covariance, gain) is made once, as it is
     measured; the smoothed wind is the one recomputed over the whole window per call, to
     the last bit: uneven steps, a dropout, a sample replaced at the same time, windows
-    starting mid-history and the history's rolling out (more than HISTORY_SAMPLES)."""
+    starting mid-history and the history's rolling out (more than HISTORY_SAMPLES); and
+    the covariance between samples is the one copied out row block by row block."""
     from refinement.wind import HISTORY_SAMPLES, WindParams
 
     rng = np.random.default_rng(7)
@@ -308,5 +324,5 @@ def test_smoothed_from_kept_links_is_the_whole_window_computation_bit_for_bit(bi
                 for a, b in zip((want.t_s, want.ne_fps, want.gnss_fps, want.cov_fps2, want.gains),
                                 (got.t_s, got.ne_fps, got.gnss_fps, got.cov_fps2, got.gains)):
                     assert a.shape == b.shape and np.array_equal(a, b)
-                assert np.array_equal(want.horizontal_cov_fps2(), got.horizontal_cov_fps2())
+                assert np.array_equal(_horizontal_cov_by_rows(want), got.horizontal_cov_fps2())
     assert wf.smoothed(t + 1.0) is None
