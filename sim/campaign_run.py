@@ -352,18 +352,25 @@ CLUSTER_CONFIG = {
 }
 
 
-def _client(stack: ExitStack, opts: RunOptions):
+def embedded_cluster(stack: ExitStack, workers: int | None = None):
+    """The embedded ``LocalCluster`` (``workers`` single-threaded process workers, default one
+    per core; :data:`CLUSTER_CONFIG`), closed with ``stack``."""
     import dask
-    from dask.distributed import Client, LocalCluster
+    from dask.distributed import LocalCluster
+
+    stack.enter_context(dask.config.set(CLUSTER_CONFIG))  # for the cluster's lifetime (read as it starts)
+    with _workers_ignore_sigint():
+        return stack.enter_context(LocalCluster(n_workers=workers or default_workers(), threads_per_worker=1,
+                                                processes=True, dashboard_address=None,
+                                                silence_logs=logging.CRITICAL))
+
+
+def _client(stack: ExitStack, opts: RunOptions):
+    from dask.distributed import Client
 
     if opts.scheduler is not None:
         return stack.enter_context(Client(opts.scheduler, timeout="30s"))
-    stack.enter_context(dask.config.set(CLUSTER_CONFIG))  # for the cluster's lifetime (read as it starts)
-    with _workers_ignore_sigint():
-        cluster = stack.enter_context(LocalCluster(n_workers=opts.workers or default_workers(), threads_per_worker=1,
-                                                   processes=True, dashboard_address=None,
-                                                   silence_logs=logging.CRITICAL))
-    return stack.enter_context(Client(cluster))
+    return stack.enter_context(Client(embedded_cluster(stack, opts.workers)))
 
 
 @contextmanager

@@ -425,3 +425,18 @@ def test_ctrl_c_keeps_the_flights_finished(tmp_path):
     rows = pq.read_table(out).to_pylist()
     assert len(rows) == int(m.group(1)) >= 1 and len({r["sample"] for r in rows}) == len(rows)
     assert not out.with_name("c.parquet.partial").exists()
+
+
+@pytest.mark.slow
+def test_the_bench_reads_the_workers_cpu_per_flight(small, tmp_path):
+    """sim.campaign_bench flies on the embedded cluster it starts (as --scheduler joins one)
+    and reads each worker's CPU time: a flight's CPU is positive and at most its wall time
+    (one thread per worker), this process's a small share of it."""
+    from sim.campaign_bench import flights_per_minute
+
+    c = load_campaign(small)
+    rate, flight_s, busy, cpu_s, own_s = flights_per_minute(c, 1, tmp_path)
+    assert rate > 0 and 0.5 < busy <= 1.01
+    assert 0.0 < cpu_s <= 1.05 * flight_s
+    assert 0.0 <= own_s < 0.5 * cpu_s
+    assert len(read_results(tmp_path / "bench_1.parquet")[0]) == c.samples
