@@ -439,22 +439,25 @@ class CompensatedEstimator:
         # the induced share follows the g0 found, and so do the charges that scale with it
         needs_g = any(comp_sd) or wind is not None
         passes = 1 + (g_ref is not None or needs_g) + (g_now is None and needs_g)
+        # the parts that do not follow g0, made once for every pass
+        fixed = {"altitude": np.diag(np.minimum(np.full(n, p.alt_sd_ft ** 2), sd_ft ** 2)),
+                 "airspeed": np.diag(sd_ft ** 2 - np.minimum(p.alt_sd_ft ** 2, sd_ft ** 2))}
+        if wind is not None:
+            # the wind error enters the energy and, through the airspeed, the distance u:
+            # the residual E - c + u / g0 moves by dE + du / g0
+            jac, wind_cov, wind_along = wind
+            jac_wind = jac @ wind_cov
+            fixed["wind, energy"] = jac_wind @ jac.T
         for _ in range(passes):
             f = factor if g_ref is None else _scaled_factor(factor, pts[:, 8], g_now / g_ref)
             f = f * pts[:, 7]  # the sideslip's drag
             u = _cumulative(v_fps / f / delta, dt)  # level-equivalent air distance
-            parts = {"altitude": np.diag(np.minimum(np.full(n, p.alt_sd_ft ** 2), sd_ft ** 2)),
-                     "airspeed": np.diag(sd_ft ** 2 - np.minimum(p.alt_sd_ft ** 2, sd_ft ** 2))}
-            if wind is not None:
-                # the wind error enters the energy and, through the airspeed, the distance u:
-                # the residual E - c + u / g0 moves by dE + du / g0
-                jac, wind_cov, along = wind
-                parts["wind, energy"] = jac @ wind_cov @ jac.T
-                if g_now is not None:
-                    jac_u = _cumulative_jacobian(along / (f * delta)[:, None], dt, weights) / g_now
-                    parts["wind, air distance"] = jac_u @ wind_cov @ jac_u.T
-                    cross = jac @ wind_cov @ jac_u.T
-                    parts["wind, cross"] = cross + cross.T
+            parts = dict(fixed)
+            if wind is not None and g_now is not None:
+                jac_u = _cumulative_jacobian(wind_along / (f * delta)[:, None], dt, weights) / g_now
+                parts["wind, air distance"] = jac_u @ wind_cov @ jac_u.T
+                cross = jac_wind @ jac_u.T
+                parts["wind, cross"] = cross + cross.T
             if g_now is not None and (pts[:, 9:12] != 0.0).any():
                 # the airspeed's and the load factor's noise move each point's factor, and so
                 # the level-equivalent distance after it: du / g0 in the residual
@@ -542,10 +545,11 @@ class CompensatedEstimator:
         jac = -((k < i)[:, :, None] * du[None] + ((k >= 1) & (k <= i))[:, :, None] * du_prev[None]) / (2.0 * G_FPS2)
         jac = jac.reshape(n, 2 * n)
         full = smoothed.horizontal_cov_fps2()
-        sel = np.repeat(2 * rows, 2) + np.tile([0, 1], n)
+        every = n == len(smoothed.t_s) and bool((rows == np.arange(n)).all())  # the window is the smoothed stretch
+        sel = None if every else np.repeat(2 * rows, 2) + np.tile([0, 1], n)
         # the airspeed's share: d |v_a,k| / d w_k = -(horizontal v_a,k) / |v_a,k|
         along = -air[:, :2] / np.maximum(v_fps, 1e-9)[:, None]
-        return v_fps, energy, white, (jac, full[np.ix_(sel, sel)], along)
+        return v_fps, energy, white, (jac, full if sel is None else full[np.ix_(sel, sel)], along)
 
     def _noise_floor_ft(self, v_fps, tas_sd_kt):
         """What the sensor noise model alone puts on a point's energy height: the altitude's
