@@ -7,12 +7,15 @@ brake demands; ``None`` = leave as is) come out. The mode machine and every
 integrator live here.
 
 Lateral
-    Bank command from the L1 law (``sim.path_following``), limited to
-    ``max(|phi_plan| + margin, min_limit)``, ``phi_plan`` the plan's bank a preview ahead or,
+    Bank command from the L1 law (``sim.path_following``), its feed-forward and limit
+    ``max(|phi_plan| + margin, min_limit)`` from ``phi_plan``, the plan's bank a preview ahead or,
     for a turn inside the preview the aircraft has not yet rolled into (a replan's first turn
     shorter than the preview), that turn's (the plan's bank is the air-relative one its
     trochoids are flown at: beyond it a turn needs only the true airspeed above the planned
-    one, ``tan`` scaling as its square, and the cross-track correction). The roll loop's
+    one, ``tan`` scaling as its square, and the cross-track correction). A new plan's limit,
+    and a straight's after a turn, is at least the bank that takes out the track error there
+    (:func:`~sim.path_following.capture_bank_rad`) until the L1 command is within the
+    usual limit (a straight-in accepts a heading 10 deg off; a roll-out goes on turning). The roll loop's
     integral trims the steady rolling moment of a held bank; it learns only while the bank
     is not closing on the command and the aileron has room (no wind-up in the roll-in).
     Rudder holds sideslip at zero (PI on
@@ -20,8 +23,15 @@ Lateral
     sideslip is the forward slip.
 Longitudinal
     Pitch attitude inner loop (elevator PID with pitch-rate damping about the
-    turn's pitch rate) under a speed-on-pitch outer loop (PID on KCAS):
-    best-glide KCAS clean, approach KCAS dirty. Stall protection (``max_alpha_deg``):
+    turn's pitch rate) under a speed-on-pitch outer loop (PID on KCAS about a
+    speed reference, the derivative on the acceleration error): best-glide KCAS
+    clean, approach KCAS dirty. The reference starts at the speed flown and moves
+    toward the mode's speed with its acceleration bounded (``speed_ramp_kt_s``) and
+    slewed (:meth:`ControlLaw._speed_reference`): with no thrust an acceleration is
+    bought with path angle, and a path angle changing asks load factor, so the wing
+    keeps the load factor a turn needs (measured, 1549 from t+28 at 187 KCAS: the
+    speed error alone asked -10 deg of pitch at once, 0.27-0.45 g for 4 s, the turn
+    flown 94-149 ft wide, then a 1.7 g pull). Stall protection (``max_alpha_deg``):
     the pitch command is at most the attitude that puts the wing at that AOA, the
     speed integral held meanwhile (not in the flare).
 Final (kind FINAL)
@@ -116,7 +126,7 @@ import math
 from aircraft.model import G_KN2_PER_FT
 from core.units import DEG_PER_RAD, FPS_PER_KT, G_FPS2, RAD_PER_DEG
 from sim.autopilot_settings import AircraftSettings
-from sim.path_following import MIN_SPEED_FPS, GuidedPath, Track, clamp, l1_bank_rad, wrap_pi
+from sim.path_following import MIN_SPEED_FPS, GuidedPath, Track, capture_bank_rad, clamp, l1_bank_rad, wrap_pi
 
 _D2R = RAD_PER_DEG
 _R2D = DEG_PER_RAD
@@ -165,14 +175,20 @@ class ControlLaw:
         self.tick_mode = GLIDE
         self._i_roll = 0.0
         self._rolled_turn = -1  # the plan's turn (GuidedPath.turn_id) the aircraft has rolled into
+        self._capturing = False  # a new plan's start not yet captured (update: the capture's bank)
+        self._span_turn_prev = -1  # the turn in last tick's preview (-1: none)
         self._i_yaw = 0.0
         self._i_elev = g.elevator_trim_norm
         self._theta_int_deg = theta0_rad * _R2D
         self._v_prev = kcas0
         self._vdot = 0.0
-        self.speed_cmd_kt = float(profile.best_glide_kt)
-        self._vcmd_prev = self.speed_cmd_kt
-        self._vcmd_rate = 0.0
+        #: the speed command: a reference that starts at the speed flown and is slewed toward
+        #: the mode's target speed (:meth:`_speed_reference`); its rate is the acceleration asked
+        self.speed_cmd_kt = float(kcas0)
+        self._speed_target_kt = float(profile.best_glide_kt)
+        self._accel_cmd_kt_s = 0.0
+        self._target_prev_kt = self._speed_target_kt
+        self._target_rate_kt_s = 0.0
         self._vs_prev = vs0_fps
         self._vs_dot = 0.0
         self.drag = 0.0
@@ -215,9 +231,9 @@ class ControlLaw:
         """A plan was swapped in with progress at segment ``k``: a final still ahead
         of it takes the aircraft back to the glide."""
         self._rolled_turn = -1
+        self._capturing = True
         if self.mode == FINAL_APPROACH and path.final_start is not None and k < path.final_start:
-            self.mode = GLIDE  # new plan has its final leg still ahead
-            self.speed_cmd_kt = max(self.speed_cmd_kt, float(self.profile.best_glide_kt))
+            self.mode = GLIDE  # new plan has its final leg still ahead (the glide's target is best glide)
 
     def update(self, st: AircraftState, trk: Track, path: GuidedPath) -> Commands:
         s = self.settings
@@ -269,10 +285,10 @@ class ControlLaw:
             beta_cmd = self._energy(e_err, h_agl_rw, dt, self._approach_kcas(path, s_along, vc, vt), st, cmd)
         elif mode == FORCED:
             # no energy to manage: slow to the approach speed for the least energy at touchdown
-            ramp = s.speed_ramp_kt_s * dt
-            self.speed_cmd_kt += clamp(float(self.profile.approach_kt) - self.speed_cmd_kt, -ramp, ramp)
+            # (the reference slews there, _speed_reference)
+            self._speed_target_kt = float(self.profile.approach_kt)
         elif mode == GLIDE:
-            self.speed_cmd_kt = float(self.profile.best_glide_kt)
+            self._speed_target_kt = float(self.profile.best_glide_kt)
             if s.flap_lead_s > 0.0:
                 to_final = (path.s_final_start - s_along) if path.final_start is not None else math.inf
                 # not when low, or on a plan that arrives short: the lead's drag costs height
@@ -281,16 +297,34 @@ class ControlLaw:
                 cmd.flap = s.flap_lead_norm * s.full_flap_cmd_norm if lead else 0.0
 
         if airborne:
-            phi_cmd = l1_bank_rad(trk)
             # a turn inside the preview not yet rolled into (a replan's first turn, shorter
-            # than the preview) sets the limit: flown, not skipped at the straight's limit;
-            # once banked in it the preview's bank does (the roll-out's lead)
+            # than the preview) sets the feed-forward and the limit: flown, not skipped for the
+            # bank past it (1549 t+20: a 6 deg jog at 30 deg before a reversal, 960 ft, inside
+            # the A320G's 2 s preview, was skipped and the path left 116 ft to the side); once
+            # banked in it the preview's bank does (the roll-out's lead)
             margin = gn.bank_margin_deg * _D2R
             span = trk.phi_span_rad
             if trk.span_turn != self._rolled_turn and phi * span > 0.0 and abs(phi) >= abs(span) - margin:
                 self._rolled_turn = trk.span_turn
-            planned = abs(span) if trk.span_turn != self._rolled_turn else abs(trk.phi_plan_rad)
+            ahead = trk.span_turn >= 0 and trk.span_turn != self._rolled_turn
+            phi_cmd = l1_bank_rad(trk, span if ahead else None)
+            planned = abs(span) if ahead else abs(trk.phi_plan_rad)
             lim = max(planned + margin, gn.min_bank_limit_deg * _D2R)
+            if trk.span_turn < 0 <= self._span_turn_prev:
+                self._capturing = True  # a turn's end may leave the track off the straight's too
+            self._span_turn_prev = trk.span_turn
+            if self._capturing:
+                # a new plan that leaves off the track flown (a straight-in accepts a heading 10 deg
+                # off its bearing, and a turn being rolled out of goes on turning), or a turn left
+                # off the straight's course (a short one flown late): the bank the L1
+                # law needs to take out that track error is allowed until the L1 law's command is
+                # within the limit again (1549 t+20: 3 deg off a straight-in at 214 KCAS and 27 deg
+                # of bank, 6 deg once rolled out; held at 10 deg it went 141 ft past the line; the
+                # flight now stays within 67 ft of its paths)
+                cap = abs(capture_bank_rad(trk))
+                if cap <= lim and abs(phi_cmd) <= lim:
+                    self._capturing = False
+                lim = max(lim, cap)
             decrab = mode == FLARE and h_wheel <= s.decrab_ft
             if decrab:
                 lim = gn.min_bank_limit_deg * _D2R * clamp(h_wheel / max(s.flare_min_ft, 1.0), 0.5, 1.0)
@@ -335,20 +369,21 @@ class ControlLaw:
             alpha_f = dt / (gn.speed_rate_tau_s + dt)
             self._vdot += (((vc - self._v_prev) / dt) - self._vdot) * alpha_f
             self._v_prev = vc
-            # rate of the speed command (a ramp is followed, not damped against)
-            self._vcmd_rate += (((self.speed_cmd_kt - self._vcmd_prev) / dt) - self._vcmd_rate) * alpha_f
-            self._vcmd_prev = self.speed_cmd_kt
             self._vs_dot += (((vs - self._vs_prev) / dt) - self._vs_dot) * alpha_f
             self._vs_prev = vs
             if mode == FLARE:
                 theta_cmd_deg = self._flare_pitch_deg(theta, vs, gs, h_wheel, dt)
             else:
+                a_cmd = self._speed_reference(vt, dt, mode == GLIDE,
+                                              0.0 if mode == GLIDE else float(self.profile.approach_kt))
                 ev = vc - self.speed_cmd_kt
                 lo, hi = s.pitch_min_deg, s.pitch_max_deg
                 theta_int = self._theta_int_deg
                 self._theta_int_deg = clamp(theta_int + gn.speed_ki_deg_per_kt_s * ev * dt, lo, hi)
+                # the speed command is a reference whose acceleration is bounded and slewed
+                # (_speed_reference): the pitch follows it, error and acceleration error
                 theta_cmd_deg = clamp(self._theta_int_deg + gn.speed_kp_deg_per_kt * ev
-                                      + gn.speed_kd_deg_per_kt_s * (self._vdot - self._vcmd_rate), lo, hi)
+                                      + gn.speed_kd_deg_per_kt_s * (self._vdot - a_cmd), lo, hi)
                 if s.max_alpha_deg > 0.0:
                     # stall protection: the attitude asked for is at most the one that puts the
                     # wing at max_alpha_deg (the attitude loop then holds the AOA); the speed
@@ -372,6 +407,42 @@ class ControlLaw:
         return cmd
 
     # -- pieces -----------------------------------------------------------------------
+    def _speed_reference(self, vt_fps: float, dt: float, pull_limited: bool, floor_kt: float = 0.0) -> float:
+        """Slew the speed command toward its target; returns the acceleration asked (kt/s).
+
+        At most ``speed_ramp_kt_s`` either way, following a moving target (the final's
+        speeds) at its rate. With no thrust the acceleration is bought with path angle
+        (``a / g``), and a path angle changing at ``dgamma/dt`` asks ``V dgamma/dt / g`` of
+        normal load factor: the acceleration asked therefore rises at most at the jerk
+        ``speed_dn_g g^2 / V``, so neither the start of a speed-up nor the end of a
+        slow-down unloads the wing (below the load factor a turn needs; before the flare,
+        a push-over into a sink); the arrival is planned for (``a^2 <= 2 j |dV|``).
+        Falling (a pull) it is limited alike where ``pull_limited`` (the glide's capture of
+        best glide), else not: the final's speeds move with the plan from its start, and
+        following them late costs the plan's energy, while a pull keeps the load factor;
+        a slow-down eases onto ``floor_kt`` (the lowest the target goes: approach speed) as
+        onto a target, so that a target stopping there is not passed."""
+        s = self.settings
+        j = s.gains.speed_dn_g * G_FPS2 * G_FPS2 / vt_fps / FPS_PER_KT  # kt/s^2
+        target = self._speed_target_kt
+        rate = self._target_rate_kt_s
+        # the target's own rate (a step of it, a mode's new target, counts at most as the ramp)
+        moved = clamp((target - self._target_prev_kt) / dt, -s.speed_ramp_kt_s, s.speed_ramp_kt_s)
+        self._target_rate_kt_s = rate = rate + (moved - rate) * dt / (s.gains.speed_rate_tau_s + dt)
+        self._target_prev_kt = target
+        dv = target - self.speed_cmd_kt
+        a_des = clamp(rate + math.copysign(min(math.sqrt(2.0 * j * abs(dv)), abs(dv) / s.gains.speed_rate_tau_s), dv),
+                      -s.speed_ramp_kt_s, s.speed_ramp_kt_s)
+        if floor_kt > 0.0:
+            a_des = max(a_des, -math.sqrt(2.0 * j * max(self.speed_cmd_kt - floor_kt, 0.0)))
+        a = self._accel_cmd_kt_s
+        a = min(a_des, a + j * dt)
+        if pull_limited:
+            a = max(a, self._accel_cmd_kt_s - j * dt)
+        self.speed_cmd_kt += a * dt
+        self._accel_cmd_kt_s = a
+        return a
+
     def _flare_pitch_deg(self, theta: float, vs: float, gs: float, h_wheel: float, dt: float) -> float:
         s = self.settings
         gn = s.gains
@@ -420,6 +491,7 @@ class ControlLaw:
         self.final_height_error_ft = h_err
         if kcas is not None and kcas < self.speed_cmd_kt:
             self.speed_cmd_kt = float(kcas)
+            self._accel_cmd_kt_s = min(self._accel_cmd_kt_s, 0.0)
         self._planned_final = planned_final
         if not planned_final:
             self._drag_nominal = 0.0
@@ -503,8 +575,7 @@ class ControlLaw:
             target_v = vb + (va - vb) * flap_frac
         else:
             target_v = va  # the plan's speed: trading height for speed when low only digs deeper
-        ramp = s.speed_ramp_kt_s * dt
-        self.speed_cmd_kt += clamp(target_v - self.speed_cmd_kt, -ramp, ramp)
+        self._speed_target_kt = target_v  # slewed by _speed_reference
         slip_scale = clamp((h_agl_rw - s.slip_off_agl_ft) / max(s.slip_off_agl_ft, 1.0), 0.0, 1.0)
         return extra * s.max_slip_deg * _D2R * slip_scale
 
