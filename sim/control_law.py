@@ -12,8 +12,8 @@ Lateral
     for a turn inside the preview the aircraft has not yet rolled into (a replan's first turn
     shorter than the preview), that turn's (the plan's bank is the air-relative one its
     trochoids are flown at: beyond it a turn needs only the true airspeed above the planned
-    one, ``tan`` scaling as its square, and the cross-track correction). A new plan's limit,
-    and a straight's after a turn, is at least the bank that takes out the track error there
+    one, ``tan`` scaling as its square, and the cross-track correction). A new plan's limit
+    is at least the bank that takes out the track error at its start
     (:func:`~sim.path_following.capture_bank_rad`) until the L1 command is within the
     usual limit (a straight-in accepts a heading 10 deg off; a roll-out goes on turning). The roll loop's
     integral trims the steady rolling moment of a held bank; it learns only while the bank
@@ -176,7 +176,6 @@ class ControlLaw:
         self._i_roll = 0.0
         self._rolled_turn = -1  # the plan's turn (GuidedPath.turn_id) the aircraft has rolled into
         self._capturing = False  # a new plan's start not yet captured (update: the capture's bank)
-        self._span_turn_prev = -1  # the turn in last tick's preview (-1: none)
         self._i_yaw = 0.0
         self._i_elev = g.elevator_trim_norm
         self._theta_int_deg = theta0_rad * _R2D
@@ -310,17 +309,12 @@ class ControlLaw:
             phi_cmd = l1_bank_rad(trk, span if ahead else None)
             planned = abs(span) if ahead else abs(trk.phi_plan_rad)
             lim = max(planned + margin, gn.min_bank_limit_deg * _D2R)
-            if trk.span_turn < 0 <= self._span_turn_prev:
-                self._capturing = True  # a turn's end may leave the track off the straight's too
-            self._span_turn_prev = trk.span_turn
             if self._capturing:
                 # a new plan that leaves off the track flown (a straight-in accepts a heading 10 deg
-                # off its bearing, and a turn being rolled out of goes on turning), or a turn left
-                # off the straight's course (a short one flown late): the bank the L1
+                # off its bearing, and a turn being rolled out of goes on turning): the bank the L1
                 # law needs to take out that track error is allowed until the L1 law's command is
                 # within the limit again (1549 t+20: 3 deg off a straight-in at 214 KCAS and 27 deg
-                # of bank, 6 deg once rolled out; held at 10 deg it went 141 ft past the line; the
-                # flight now stays within 67 ft of its paths)
+                # of bank, 6 deg once rolled out; held at 10 deg it went 141 ft past the line, 84 now)
                 cap = abs(capture_bank_rad(trk))
                 if cap <= lim and abs(phi_cmd) <= lim:
                     self._capturing = False
