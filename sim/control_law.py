@@ -7,15 +7,12 @@ brake demands; ``None`` = leave as is) come out. The mode machine and every
 integrator live here.
 
 Lateral
-    Bank command from the L1 law (``sim.path_following``), its feed-forward and limit
-    ``max(|phi_plan| + margin, min_limit)`` from ``phi_plan``, the plan's bank a preview ahead or,
+    Bank command from the L1 law (``sim.path_following``), limited to
+    ``max(|phi_plan| + margin, min_limit)``, ``phi_plan`` the plan's bank a preview ahead or,
     for a turn inside the preview the aircraft has not yet rolled into (a replan's first turn
     shorter than the preview), that turn's (the plan's bank is the air-relative one its
     trochoids are flown at: beyond it a turn needs only the true airspeed above the planned
-    one, ``tan`` scaling as its square, and the cross-track correction). A new plan's limit
-    is at least the bank that takes out the track error at its start
-    (:func:`~sim.path_following.capture_bank_rad`) until the L1 command is within the
-    usual limit (a straight-in accepts a heading 10 deg off; a roll-out goes on turning). The roll loop's
+    one, ``tan`` scaling as its square, and the cross-track correction). The roll loop's
     integral trims the steady rolling moment of a held bank; it learns only while the bank
     is not closing on the command and the aileron has room (no wind-up in the roll-in).
     Rudder holds sideslip at zero (PI on
@@ -126,7 +123,7 @@ import math
 from aircraft.model import G_KN2_PER_FT
 from core.units import DEG_PER_RAD, FPS_PER_KT, G_FPS2, RAD_PER_DEG
 from sim.autopilot_settings import AircraftSettings
-from sim.path_following import MIN_SPEED_FPS, GuidedPath, Track, capture_bank_rad, clamp, l1_bank_rad, wrap_pi
+from sim.path_following import MIN_SPEED_FPS, GuidedPath, Track, clamp, l1_bank_rad, wrap_pi
 
 _D2R = RAD_PER_DEG
 _R2D = DEG_PER_RAD
@@ -175,7 +172,6 @@ class ControlLaw:
         self.tick_mode = GLIDE
         self._i_roll = 0.0
         self._rolled_turn = -1  # the plan's turn (GuidedPath.turn_id) the aircraft has rolled into
-        self._capturing = False  # a new plan's start not yet captured (update: the capture's bank)
         self._i_yaw = 0.0
         self._i_elev = g.elevator_trim_norm
         self._theta_int_deg = theta0_rad * _R2D
@@ -230,7 +226,6 @@ class ControlLaw:
         """A plan was swapped in with progress at segment ``k``: a final still ahead
         of it takes the aircraft back to the glide."""
         self._rolled_turn = -1
-        self._capturing = True
         if self.mode == FINAL_APPROACH and path.final_start is not None and k < path.final_start:
             self.mode = GLIDE  # new plan has its final leg still ahead (the glide's target is best glide)
 
@@ -296,29 +291,16 @@ class ControlLaw:
                 cmd.flap = s.flap_lead_norm * s.full_flap_cmd_norm if lead else 0.0
 
         if airborne:
+            phi_cmd = l1_bank_rad(trk)
             # a turn inside the preview not yet rolled into (a replan's first turn, shorter
-            # than the preview) sets the feed-forward and the limit: flown, not skipped for the
-            # bank past it (1549 t+20: a 6 deg jog at 30 deg before a reversal, 960 ft, inside
-            # the A320G's 2 s preview, was skipped and the path left 116 ft to the side); once
-            # banked in it the preview's bank does (the roll-out's lead)
+            # than the preview) sets the limit: flown, not skipped at the straight's limit;
+            # once banked in it the preview's bank does (the roll-out's lead)
             margin = gn.bank_margin_deg * _D2R
             span = trk.phi_span_rad
             if trk.span_turn != self._rolled_turn and phi * span > 0.0 and abs(phi) >= abs(span) - margin:
                 self._rolled_turn = trk.span_turn
-            ahead = trk.span_turn >= 0 and trk.span_turn != self._rolled_turn
-            phi_cmd = l1_bank_rad(trk, span if ahead else None)
-            planned = abs(span) if ahead else abs(trk.phi_plan_rad)
+            planned = abs(span) if trk.span_turn != self._rolled_turn else abs(trk.phi_plan_rad)
             lim = max(planned + margin, gn.min_bank_limit_deg * _D2R)
-            if self._capturing:
-                # a new plan that leaves off the track flown (a straight-in accepts a heading 10 deg
-                # off its bearing, and a turn being rolled out of goes on turning): the bank the L1
-                # law needs to take out that track error is allowed until the L1 law's command is
-                # within the limit again (1549 t+20: 3 deg off a straight-in at 214 KCAS and 27 deg
-                # of bank, 6 deg once rolled out; held at 10 deg it went 141 ft past the line, 84 now)
-                cap = abs(capture_bank_rad(trk))
-                if cap <= lim and abs(phi_cmd) <= lim:
-                    self._capturing = False
-                lim = max(lim, cap)
             decrab = mode == FLARE and h_wheel <= s.decrab_ft
             if decrab:
                 lim = gn.min_bank_limit_deg * _D2R * clamp(h_wheel / max(s.flare_min_ft, 1.0), 0.5, 1.0)

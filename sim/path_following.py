@@ -328,21 +328,12 @@ class PathFollower:
 _new_track = object.__new__
 
 
-def l1_bank_rad(trk: Track, phi_ff_rad: float | None = None) -> float:
-    """The L1 law's bank command (rad, unlimited): plan feed-forward (``phi_ff_rad``, default
-    the plan's bank a preview ahead) plus the lateral acceleration toward the aim point one L1
-    ahead on the path's tangent."""
+def l1_bank_rad(trk: Track) -> float:
+    """The L1 law's bank command (rad, unlimited): plan feed-forward plus the lateral
+    acceleration toward the aim point one L1 ahead on the path's tangent."""
     l1, v_ref = trk.l1_ft, trk.v_ref_fps
     chi = math.atan2(trk.vx_fps, trk.vy_fps)
     ratio = clamp(trk.e_ft / l1, -1.0, 1.0)
     eta = clamp(wrap_pi(trk.chi_p_rad - math.asin(ratio) - chi), -0.5 * math.pi, 0.5 * math.pi)
     a_lat = 2.0 * v_ref * v_ref / l1 * math.sin(eta)
-    return math.atan(math.tan(trk.phi_plan_rad if phi_ff_rad is None else phi_ff_rad) + a_lat / G_FPS2)
-
-
-def capture_bank_rad(trk: Track) -> float:
-    """The L1 law's bank (rad) for the track error alone, as if on the path (``l1_bank_rad``
-    without the cross-track error's part): what turning onto the path's course here takes."""
-    l1, v_ref = trk.l1_ft, trk.v_ref_fps
-    eta = clamp(wrap_pi(trk.chi_p_rad - math.atan2(trk.vx_fps, trk.vy_fps)), -0.5 * math.pi, 0.5 * math.pi)
-    return math.atan(2.0 * v_ref * v_ref / l1 * math.sin(eta) / G_FPS2)
+    return math.atan(math.tan(trk.phi_plan_rad) + a_lat / G_FPS2)
