@@ -68,8 +68,8 @@ Forced landing (mode ``forced``)
     come back in reach; there the only landing left is ahead: gear down, full
     flaps, the speed slewed to the approach speed, the path still followed but
     at most ``min_bank_limit_deg`` of bank (the flare's too), then the flare as
-    from a final, de-crabbed along the ground track (not a runway's heading). Gliding on clean struck the ground at best-glide
-    speed, gear up, often in a turn.
+    from a final, de-crabbed along the ground track (not a runway's heading).
+    Gliding on clean struck the ground at best-glide speed, gear up, often in a turn.
 Ditching (a water site, :meth:`ControlLaw.set_ditching`)
     The same modes with the gear kept up, the flaps at most ``ditching_flap_norm``
     (the profile's ditching flaps) and a flare whose hold-off floor rises toward
@@ -248,6 +248,7 @@ class ControlLaw:
         elev_rw = cl.elevation_ft
         j, s_along, v_ref = trk.j, trk.s_along_ft, trk.v_ref_fps
         h_err = h - trk.z_plan_ft
+        h_agl_rw = h - elev_rw
 
         # mode transitions
         mode = self.mode
@@ -258,8 +259,8 @@ class ControlLaw:
             near_end = s.min_final_ft > 0 and path.s_threshold - s_along <= s.min_final_ft
             if at_final or near_end or j >= path.n_plan - 1:
                 mode = self._enter_final(h_err, at_final, cmd, path.final_ratio, vc)
-            elif h - elev_rw < s.gear_commit_agl_ft and final_out_of_reach(path, s.flare_min_ft):
-                mode = self._enter_forced(h - elev_rw, path, cmd)
+            elif h_agl_rw < s.gear_commit_agl_ft and final_out_of_reach(path, s.flare_min_ft):
+                mode = self._enter_forced(h_agl_rw, path, cmd)
         if mode in (GLIDE, FINAL_APPROACH, FORCED) and h_wheel <= clamp(s.flare_tau_s * max(-vs, 0.0),
                                                                          s.flare_min_ft, s.flare_max_ft) and (
                 mode != GLIDE or h_wheel <= s.flare_min_ft):
@@ -270,7 +271,6 @@ class ControlLaw:
         self.mode = self.tick_mode = mode
 
         airborne = mode in AIRBORNE_MODES
-        h_agl_rw = h - elev_rw
         beta_cmd = 0.0
         if mode == FINAL_APPROACH:
             # total-energy height error: speed above the commanded one is height to lose too
@@ -484,8 +484,7 @@ class ControlLaw:
         """The plan's final is out of reach (see :func:`final_out_of_reach`): land ahead, gear
         down and full flaps now, so the touchdown is on the wheels at the approach speed."""
         self.forced_at_ft = h_agl_rw
-        self.forced_final_height_ft = path.z[path.final_start] - path.centreline.elevation_ft
-        self._planned_final = False
+        self.forced_final_height_ft = final_start_height_ft(path)
         self._gear_cmd = 1.0
         cmd.gear = 1.0
         cmd.flap = self.settings.full_flap_cmd_norm
@@ -621,12 +620,18 @@ class ControlLaw:
         return theta_cmd_deg
 
 
+def final_start_height_ft(path: GuidedPath) -> float | None:
+    """How high above the runway the plan's final starts (None: no final leg)."""
+    k = path.final_start
+    return None if k is None else path.z[k] - path.centreline.elevation_ft
+
+
 def final_out_of_reach(path: GuidedPath, flare_min_ft: float) -> bool:
     """True when the plan's final starts below the lowest height a flare begins from (the
     plan of a site out of reach: its glide meets the ground before its final): the ground
     comes first, and the only landing left is ahead. A plan without a final is never."""
-    k = path.final_start
-    return k is not None and path.z[k] - path.centreline.elevation_ft < flare_min_ft
+    h_ft = final_start_height_ft(path)
+    return h_ft is not None and h_ft < flare_min_ft
 
 
 def rollout_brake_norm(gs_fps: float, brake_norm: float, full_fps: float) -> float:
